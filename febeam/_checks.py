@@ -1,0 +1,64 @@
+"""Argument checks shared by builders and analyses.
+
+Each check raises with a message that names the argument, the value received
+and what is allowed, e.g. ``zeta must satisfy 0 <= zeta < 1, got 1.2``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .errors import ModelError
+
+
+def positive(name: str, value: Any, error: type[Exception] = ModelError) -> float:
+    """Return ``value`` as a float if it is finite and > 0, else raise."""
+    v = finite(name, value, error)
+    if v <= 0.0:
+        raise error(f"{name} must be > 0, got {value!r}")
+    return v
+
+
+def non_negative(name: str, value: Any, error: type[Exception] = ModelError) -> float:
+    """Return ``value`` as a float if it is finite and >= 0, else raise."""
+    v = finite(name, value, error)
+    if v < 0.0:
+        raise error(f"{name} must be >= 0, got {value!r}")
+    return v
+
+
+def finite(name: str, value: Any, error: type[Exception] = ModelError) -> float:
+    """Return ``value`` as a finite float, else raise."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise error(f"{name} must be a real number, got {value!r} ({type(value).__name__})")
+    v = float(value)
+    if not math.isfinite(v):
+        raise error(f"{name} must be finite, got {value!r}")
+    return v
+
+
+def damping_ratio(name: str, value: Any, error: type[Exception] = ModelError) -> float:
+    """Return ``value`` if 0 <= value < 1 (underdamped), else raise."""
+    v = finite(name, value, error)
+    if not 0.0 <= v < 1.0:
+        raise error(f"{name} must satisfy 0 <= {name} < 1 (underdamped), got {value!r}")
+    return v
+
+
+def count(name: str, value: Any, minimum: int = 1, error: type[Exception] = ModelError) -> int:
+    """Return ``value`` as an int if it is an integer >= ``minimum``, else raise."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise error(f"{name} must be an integer >= {minimum}, got {value!r}")
+    if value < minimum:
+        raise error(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def one_of(name: str, value: Any, allowed: tuple[str, ...], error: type[Exception] = ModelError) -> str:
+    """Return ``value`` if it is one of ``allowed``, else raise."""
+    if value not in allowed:
+        raise error(f"{name} must be one of {', '.join(repr(a) for a in allowed)}, got {value!r}")
+    return value

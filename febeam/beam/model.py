@@ -1,0 +1,260 @@
+"""Euler–Bernoulli beam models and their finite-element assembly.
+
+A :class:`Beam` is an immutable description (geometry, material, supports,
+point masses, mesh size); :meth:`Beam.system` assembles it into a sparse
+:class:`~febeam.system.LinearSystem`.  Changing anything returns a new beam:
+``beam.refined(200)``, ``beam.with_modulus(4.35e9)``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from .. import _checks
+from ..errors import ModelError
+from ..system import BeamMesh, LinearSystem
+from . import elements
+
+SUPPORTS = ("clamped", "pinned", "sliding", "free")
+MASS_KINDS = ("consistent", "lumped")
+
+# Which of (w, theta) each support fixes.
+_FIXES = {
+    "clamped": (True, True),
+    "pinned": (True, False),
+    "sliding": (False, True),
+    "free": (False, False),
+}
+
+
+@dataclass(frozen=True)
+class PointMass:
+    """A rigid point mass attached at a node.
+
+    Attributes
+    ----------
+    x : float
+        Position along the beam [m]; must coincide with a node.
+    mass : float
+        Mass [kg], > 0.
+    rotary_inertia : float
+        Rotary inertia about the axis of bending [kg m^2], >= 0.
+    """
+
+    x: float
+    mass: float
+    rotary_inertia: float = 0.0
+
+    def __post_init__(self) -> None:
+        _checks.non_negative("point mass x", self.x)
+        _checks.positive("point mass mass", self.mass)
+        _checks.non_negative("point mass rotary_inertia", self.rotary_inertia)
+
+
+@dataclass(frozen=True)
+class Beam:
+    """A uniform Euler–Bernoulli beam on end supports.
+
+    Parameters
+    ----------
+    length : float
+        Span L [m].
+    E : float
+        Young's modulus [Pa].
+    rho : float
+        Density [kg/m^3].
+    A : float
+        Cross-section area [m^2].
+    I : float
+        Second moment of area about the bending axis [m^4].
+    n_elements : int
+        Number of equal elements of the mesh.
+    supports : tuple of str
+        Support at x = 0 and at x = L, each ``"clamped"``, ``"pinned"``,
+        ``"sliding"`` (rotation fixed, translation free) or ``"free"``.
+    point_masses : tuple of PointMass
+        Masses (tip masses, sensors) attached at nodes.
+    mass : str
+        ``"consistent"`` (default) or ``"lumped"`` element mass matrices.
+    name : str
+        Description shown in reports.
+    b, h : float, optional
+        Width and thickness [m] of a rectangular section, kept for reports;
+        use :meth:`rectangular` to derive ``A`` and ``I`` from them.
+    """
+
+    length: float
+    E: float
+    rho: float
+    A: float
+    I: float
+    n_elements: int = 40
+    supports: tuple[str, str] = ("clamped", "free")
+    point_masses: tuple[PointMass, ...] = ()
+    mass: str = "consistent"
+    name: str = "beam"
+    b: float | None = None
+    h: float | None = None
+
+    def __post_init__(self) -> None:
+        _checks.positive("length", self.length)
+        _checks.positive("E", self.E)
+        _checks.positive("rho", self.rho)
+        _checks.positive("A", self.A)
+        _checks.positive("I", self.I)
+        _checks.count("n_elements", self.n_elements, 1)
+        sup = tuple(self.supports)
+        if len(sup) != 2:
+            raise ModelError(f"supports must name two supports (left, right), got {self.supports!r}")
+        for side, s in zip(("left", "right"), sup):
+            _checks.one_of(f"supports ({side})", s, SUPPORTS)
+        object.__setattr__(self, "supports", sup)
+        _checks.one_of("mass", self.mass, MASS_KINDS)
+        pms = tuple(self.point_masses)
+        for pm in pms:
+            if not isinstance(pm, PointMass):
+                raise ModelError(f"point_masses must hold PointMass objects, got {pm!r}")
+            if pm.x > self.length * (1 + 1e-12):
+                raise ModelError(f"point mass x must lie in [0, length={self.length}], got {pm.x}")
+        object.__setattr__(self, "point_masses", pms)
+
+    @classmethod
+    def rectangular(cls, length: float, b: float, h: float, E: float, rho: float, **kwargs: Any) -> "Beam":
+        """A beam of rectangular section, width ``b`` [m] and thickness ``h`` [m].
+
+        ``A = b h`` and ``I = b h^3 / 12`` (bending about the width axis).
+        """
+        b = _checks.positive("b", b)
+        h = _checks.positive("h", h)
+        return cls(length=length, E=E, rho=rho, A=b * h, I=b * h**3 / 12.0, b=b, h=h, **kwargs)
+
+    # --------------------------------------------------------------- derived
+    @property
+    def EI(self) -> float:
+        """Bending stiffness [N m^2]."""
+        return self.E * self.I
+
+    @property
+    def rhoA(self) -> float:
+        """Mass per unit length [kg/m]."""
+        return self.rho * self.A
+
+    @property
+    def beam_mass(self) -> float:
+        """Mass of the beam alone, rho A L [kg]."""
+        return self.rhoA * self.length
+
+    def node_x(self) -> np.ndarray:
+        """Node positions [m], shape (n_elements + 1,)."""
+        return np.linspace(0.0, self.length, self.n_elements + 1)
+
+    def analytic_frequency(self, beta_l: float) -> float:
+        """Natural frequency [rad/s] of a bare beam for a root ``beta_l`` of its frequency equation.
+
+        .. math:: \\omega = (\\beta L)^2 \\sqrt{EI / (\\rho A L^4)}
+        """
+        return beta_l**2 * np.sqrt(self.EI / (self.rhoA * self.length**4))
+
+    # ------------------------------------------------------------ new beams
+    def replace(self, **changes: Any) -> "Beam":
+        """A copy with the given fields replaced."""
+        return dataclasses.replace(self, **changes)
+
+    def refined(self, n_elements: int) -> "Beam":
+        """The same beam on a mesh of ``n_elements`` elements."""
+        return self.replace(n_elements=n_elements)
+
+    def with_modulus(self, E: float) -> "Beam":
+        """The same beam with Young's modulus ``E`` [Pa]."""
+        return self.replace(E=E)
+
+    def with_point_mass(self, x: float, mass: float, rotary_inertia: float = 0.0) -> "Beam":
+        """The same beam with one more point mass at ``x`` [m]."""
+        return self.replace(point_masses=self.point_masses + (PointMass(x, mass, rotary_inertia),))
+
+    # ------------------------------------------------------------- assembly
+    def system(self) -> LinearSystem:
+        """Assemble the undamped finite-element system.
+
+        Returns
+        -------
+        LinearSystem
+            Sparse (CSR) M and K over the unconstrained DOFs, node by node
+            ``w0, theta0, w1, theta1, ...`` with the supported ones removed;
+            ``base_influence`` is 1 on every w and 0 on every theta (a rigid
+            translation of the supports); ``mesh`` carries the geometry.
+        """
+        return assemble(self)
+
+
+def _dof_map(n_nodes: int, supports: tuple[str, str]) -> np.ndarray:
+    fixed = np.zeros((n_nodes, 2), dtype=bool)
+    fixed[0] = _FIXES[supports[0]]
+    fixed[-1] |= np.array(_FIXES[supports[1]])
+    dof_map = -np.ones((n_nodes, 2), dtype=np.int64)
+    free = ~fixed.ravel()
+    dof_map.ravel()[free] = np.arange(int(free.sum()))
+    return dof_map
+
+
+def _node_of(beam: Beam, x: float, what: str) -> int:
+    n = beam.n_elements
+    j = int(round(x / beam.length * n))
+    if abs(j * beam.length / n - x) > 1e-9 * beam.length:
+        raise ModelError(
+            f"{what} at x={x} m does not lie on a node; nodes are spaced {beam.length / n} m apart "
+            f"(choose n_elements so that x is a multiple of the spacing)"
+        )
+    return j
+
+
+def assemble(beam: Beam) -> LinearSystem:
+    """Assemble ``beam`` into a sparse :class:`LinearSystem` (see :meth:`Beam.system`)."""
+    n = beam.n_elements
+    n_nodes = n + 1
+    le = beam.length / n
+    Ke = elements.stiffness(beam.EI, le)
+    Me = elements.consistent_mass(beam.rhoA, le) if beam.mass == "consistent" else elements.lumped_mass(beam.rhoA, le)
+
+    # Global DOF of each element's (w1, theta1, w2, theta2) before constraints.
+    first = 2 * np.arange(n)
+    edofs = first[:, None] + np.arange(4)[None, :]  # (n, 4)
+    rows = np.repeat(edofs, 4, axis=1).ravel()
+    cols = np.tile(edofs, (1, 4)).ravel()
+    n_full = 2 * n_nodes
+    K = sp.coo_array((np.tile(Ke.ravel(), n), (rows, cols)), shape=(n_full, n_full)).tocsr()
+    M = sp.coo_array((np.tile(Me.ravel(), n), (rows, cols)), shape=(n_full, n_full)).tocsr()
+
+    extra = np.zeros(n_full)
+    for pm in beam.point_masses:
+        j = _node_of(beam, pm.x, "point mass")
+        extra[2 * j] += pm.mass
+        extra[2 * j + 1] += pm.rotary_inertia
+    if np.any(extra):
+        M = (M + sp.diags_array(extra)).tocsr()
+
+    dof_map = _dof_map(n_nodes, beam.supports)
+    keep = dof_map.ravel() >= 0
+    idx = np.flatnonzero(keep)
+    K = K[idx][:, idx].tocsr()
+    M = M[idx][:, idx].tocsr()
+    K.sort_indices()
+    M.sort_indices()
+
+    labels = tuple(f"{kind}{j}" for j in range(n_nodes) for kind in ("w", "theta"))
+    labels = tuple(lab for lab, k in zip(labels, keep) if k)
+    r = np.tile([1.0, 0.0], n_nodes)[keep]
+    mesh = BeamMesh(
+        node_x=beam.node_x(),
+        EI=np.full(n, beam.EI),
+        rhoA=np.full(n, beam.rhoA),
+        supports=beam.supports,
+        dof_map=dof_map,
+        mass_kind=beam.mass,
+    )
+    return LinearSystem(M=M, K=K, dof_labels=labels, base_influence=r, mesh=mesh, name=beam.name)

@@ -1,0 +1,245 @@
+"""Accurate low modes of a meshed beam at any mesh size.
+
+The assembled stiffness matrix of an Euler–Bernoulli mesh has a condition
+number that grows like n^4; a shift-invert eigensolve through a factorisation
+of K therefore loses about ``eps * kappa(K)`` in relative accuracy, which at
+10^4 elements is a few percent and at 10^5 meaningless.
+
+This module never factorises K.  It writes every beam displacement through
+*element deformation coordinates*: for element e between nodes a, b with chord
+rotation ``psi = (w_b - w_a) / h``, the end rotations relative to the chord
+``d1 = theta_a - psi`` and ``d2 = theta_b - psi``.  In these coordinates the
+strain energy is block-diagonal and perfectly conditioned,
+
+.. math:: U = \\tfrac12 \\sum_e \\frac{EI_e}{h_e}
+          \\begin{bmatrix} d_1 \\\\ d_2 \\end{bmatrix}^T
+          \\begin{bmatrix} 4 & 2 \\\\ 2 & 4 \\end{bmatrix}
+          \\begin{bmatrix} d_1 \\\\ d_2 \\end{bmatrix},
+
+and nodal displacements follow from the deformations and the left end's
+rigid DOFs by cumulative sums (``u = T z``): the beam is integrated from its
+left end like a chain.  A static solve ``K u = b`` becomes ``T^T b``
+(reverse cumulative sums), a 2x2 solve per element, a dense solve of at most
+4 unknowns for the right end's support reactions, and ``T z`` — O(n)
+operations, each well conditioned.  Lanczos (ARPACK, generalised mode 2) on
+the flexibility operator ``M K^+ M`` then yields ``1/omega^2`` for the
+lowest modes to nearly machine precision, independently of the mesh size.
+
+Rigid-body modes (free or sliding ends) are found exactly from the
+kinematics and deflated by an M-orthogonal projection.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse.linalg as spla
+
+from ..system import LinearSystem
+
+# Left-end rigid DOFs (w0, theta0) left free by each support.
+_LEFT_FREE = {
+    "clamped": (False, False),
+    "pinned": (False, True),
+    "sliding": (True, False),
+    "free": (True, True),
+}
+
+
+class BeamFlexibility:
+    """Well-conditioned static solver and rigid modes of a meshed beam system.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        A system built by :class:`febeam.beam.Beam` (``system.mesh`` set).
+    """
+
+    def __init__(self, system: LinearSystem) -> None:
+        mesh = system.mesh
+        if mesh is None:
+            raise ValueError("BeamFlexibility needs a beam system (system.mesh is None)")
+        self.system = system
+        self.h = mesh.h
+        self.n = mesh.n_elements
+        self.n_nodes = self.n + 1
+        self.dof_map = mesh.dof_map
+        self.free_full = np.flatnonzero(self.dof_map.ravel() >= 0)
+        self.left_free = np.array(_LEFT_FREE[mesh.supports[0]])
+        self.n_r = int(self.left_free.sum())
+        c = self.h / (12.0 * mesh.EI)
+        self._c = c  # D = c [[4, -2], [-2, 4]] per element
+        # Right-end constraints: full DOFs of the last node fixed by its support.
+        fixed_last = np.flatnonzero(self.dof_map[-1] < 0)
+        rows = []
+        for k in fixed_last:
+            f = np.zeros((self.n_nodes, 2))
+            f[-1, k] = 1.0
+            rows.append(self._Tt_full(f))
+        self.n_c = len(rows)
+        A = np.array(rows).reshape(self.n_c, self.n_r + 2 * self.n)
+        self._A_r = A[:, : self.n_r]
+        self._A_d = A[:, self.n_r :]
+        # Small KKT matrix in (r, lambda).
+        ADA = np.array([[a @ self._D(b) for b in self._A_d] for a in self._A_d]).reshape(self.n_c, self.n_c)
+        S = np.zeros((self.n_r + self.n_c,) * 2)
+        S[: self.n_r, self.n_r :] = self._A_r.T
+        S[self.n_r :, : self.n_r] = self._A_r
+        S[self.n_r :, self.n_r :] = -ADA
+        self._S_pinv = np.linalg.pinv(S, rcond=1e-12) if S.size else S
+        # Rigid-body modes: left rigid motions that satisfy the right constraints.
+        if self.n_r:
+            if self.n_c:
+                scale = np.abs(self._A_r).max() or 1.0
+                N = sla.null_space(self._A_r / scale, rcond=1e-10)
+            else:
+                N = np.eye(self.n_r)
+        else:
+            N = np.zeros((0, 0))
+        R = np.column_stack([self.T(np.concatenate([v, np.zeros(2 * self.n)])) for v in N.T]) if N.size else None
+        if R is not None and R.shape[1]:
+            MR = system.M @ R
+            G = R.T @ MR
+            Lc = np.linalg.cholesky(G)
+            R = np.linalg.solve(Lc, R.T).T  # M-orthonormal rigid modes
+            self.rigid = R
+            self._MR = system.M @ R
+        else:
+            self.rigid = np.zeros((system.n_dof, 0))
+            self._MR = self.rigid
+
+    # ---------------------------------------------------------- kinematics
+    def _D(self, g: np.ndarray) -> np.ndarray:
+        """Element flexibility: deformation from generalised load, g = (g_d1, g_d2)."""
+        n = self.n
+        g1, g2 = g[:n], g[n:]
+        c = self._c
+        return np.concatenate([c * (4 * g1 - 2 * g2), c * (-2 * g1 + 4 * g2)])
+
+    def _T_full(self, z: np.ndarray) -> np.ndarray:
+        n = self.n
+        r, d1, d2 = z[: self.n_r], z[self.n_r : self.n_r + n], z[self.n_r + n :]
+        w0 = theta0 = 0.0
+        k = 0
+        if self.left_free[0]:
+            w0 = r[k]
+            k += 1
+        if self.left_free[1]:
+            theta0 = r[k]
+        theta = np.empty(n + 1)
+        theta[0] = 0.0
+        np.cumsum(d2 - d1, out=theta[1:])
+        theta += theta0
+        psi = theta[:-1] - d1
+        w = np.empty(n + 1)
+        w[0] = 0.0
+        np.cumsum(self.h * psi, out=w[1:])
+        w += w0
+        return np.column_stack([w, theta])
+
+    def _Tt_full(self, f: np.ndarray) -> np.ndarray:
+        fw, ft = f[:, 0], f[:, 1]
+        Sw = np.cumsum(fw[::-1])[::-1][1:]  # sum over nodes after element j
+        P = self.h * Sw
+        ct = ft.copy()
+        ct[:-1] += P
+        St = np.cumsum(ct[::-1])[::-1]
+        g_r = []
+        if self.left_free[0]:
+            g_r.append(fw.sum())
+        if self.left_free[1]:
+            g_r.append(St[0])
+        St = St[1:]
+        return np.concatenate([np.asarray(g_r, dtype=float), -P - St, St])
+
+    def T(self, z: np.ndarray) -> np.ndarray:
+        """System DOFs from coordinates z = (left rigid DOFs, d1, d2)."""
+        return self._T_full(z).ravel()[self.free_full]
+
+    def Tt(self, b: np.ndarray) -> np.ndarray:
+        """Transpose of :meth:`T`: generalised loads from nodal loads ``b``."""
+        f = np.zeros(2 * self.n_nodes)
+        f[self.free_full] = b
+        return self._Tt_full(f.reshape(-1, 2))
+
+    # ------------------------------------------------------------- solves
+    def project_load(self, b: np.ndarray) -> np.ndarray:
+        """Remove from ``b`` the part that excites the rigid modes (P^T b)."""
+        if self.rigid.shape[1] == 0:
+            return b
+        return b - self._MR @ (self.rigid.T @ b)
+
+    def project(self, u: np.ndarray) -> np.ndarray:
+        """M-orthogonal projection of ``u`` away from the rigid modes (P u)."""
+        if self.rigid.shape[1] == 0:
+            return u
+        return u - self.rigid @ (self._MR.T @ u)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Static deflection ``u`` with ``K u = P^T b``, M-orthogonal to the rigid modes.
+
+        Parameters
+        ----------
+        b : ndarray, shape (n_dof,)
+            Nodal loads [N, N m].
+        """
+        g = self.Tt(self.project_load(b))
+        g_r, g_d = g[: self.n_r], g[self.n_r :]
+        Dg = self._D(g_d)
+        if self.n_r + self.n_c:
+            rhs = np.concatenate([g_r, -(self._A_d @ Dg)])
+            sol = self._S_pinv @ rhs
+            r, lam = sol[: self.n_r], sol[self.n_r :]
+            d = Dg - self._D(self._A_d.T @ lam) if self.n_c else Dg
+        else:
+            r, d = g_r, Dg
+        return self.project(self.T(np.concatenate([r, d])))
+
+
+def lowest_modes(system: LinearSystem, k: int, tol: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
+    """The ``k`` lowest modes of a beam system, accurate at any mesh size.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        A beam system (``system.mesh`` set).
+    k : int
+        Number of modes, rigid-body modes included.
+    tol : float
+        ARPACK relative tolerance (0: machine precision).
+
+    Returns
+    -------
+    omega : ndarray, shape (k,)
+        Natural frequencies [rad/s], ascending; rigid-body modes first, at 0.
+    shapes : ndarray, shape (n_dof, k)
+        Mass-normalised mode shapes.
+    n_iter : int
+        Number of flexibility applications (the cost counter).
+    """
+    flex = BeamFlexibility(system)
+    M = system.M
+    n_rig = flex.rigid.shape[1]
+    k_el = k - min(k, n_rig)
+    omegas = [np.zeros(min(k, n_rig))]
+    shapes = [flex.rigid[:, : min(k, n_rig)]]
+    count = 0
+    if k_el:
+        n = system.n_dof
+
+        def apply(v: np.ndarray) -> np.ndarray:
+            nonlocal count
+            count += 1
+            return M @ flex.solve(M @ np.ravel(v))
+
+        lu = spla.splu(M.tocsc())
+        A = spla.LinearOperator((n, n), matvec=apply, dtype=float)
+        Minv = spla.LinearOperator((n, n), matvec=lambda v: lu.solve(np.ravel(v)), dtype=float)
+        ncv = min(n - n_rig, max(2 * k_el + 1, 20))
+        v0 = np.cos(np.arange(n) * 0.7) + 1.0  # deterministic start
+        mu, vec = spla.eigsh(A, k=k_el, M=M, Minv=Minv, which="LA", tol=tol, ncv=ncv, v0=v0)
+        order = np.argsort(-mu)
+        mu, vec = mu[order], vec[:, order]
+        omegas.append(1.0 / np.sqrt(mu))
+        shapes.append(vec)
+    return np.concatenate(omegas), np.column_stack(shapes), count

@@ -1,0 +1,203 @@
+"""Undamped natural frequencies and mass-normalised mode shapes.
+
+``modes(system, n)`` solves :math:`K \\phi = \\omega^2 M \\phi` and returns one
+:class:`ModalResult`.  The solver is chosen automatically:
+
+* ``"flexibility"`` for beam systems: Lanczos on the well-conditioned
+  flexibility operator of :mod:`febeam.modal.beam_flexibility`; accurate to
+  near machine precision at any mesh size (the assembled K is never factorised);
+* ``"dense"`` (LAPACK ``eigh``) for small systems or when every mode is asked for;
+* ``"shift-invert"`` (ARPACK about sigma) for large non-beam systems.
+
+Each can also be asked for by name.  The plain ``"shift-invert"`` path on a
+fine beam mesh loses accuracy like ``eps * cond(K) ~ eps n^4``; it is kept as
+the baseline of ``validation/benchmarks/eigen_accuracy.py``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .. import _checks
+from ..errors import AnalysisError
+from ..system import LinearSystem
+from .beam_flexibility import lowest_modes
+
+METHODS = ("auto", "dense", "shift-invert", "flexibility")
+DENSE_LIMIT = 400  # DOFs up to which "auto" takes the dense solver for non-beam systems
+
+
+@dataclass(frozen=True, eq=False)
+class ModalResult:
+    """Undamped modes of a linear system.
+
+    Attributes
+    ----------
+    omega : ndarray, shape (n_modes,)
+        Natural frequencies [rad/s], ascending (rigid-body modes at 0 first).
+    shapes : ndarray, shape (n_dof, n_modes)
+        Mode shapes, mass-normalised: ``shapes.T @ M @ shapes = I``; the sign
+        is fixed so that the largest translational component is positive.
+    participation : ndarray, shape (n_modes,)
+        Base-excitation participation factors ``Gamma_j = phi_j^T M r`` [kg^0.5].
+    effective_mass : ndarray, shape (n_modes,)
+        Effective modal masses ``Gamma_j^2`` [kg]; over all modes they sum to
+        the translational mass ``r^T M r``.
+    total_mass : float
+        ``r^T M r`` [kg], for the effective-mass fraction.
+    n_rigid : int
+        Number of rigid-body (zero-frequency) modes.
+    method : str
+        Solver used.
+    n_iter : int
+        Operator applications (iterative solvers) or 0 (dense).
+    system_name : str
+        Name of the analysed system.
+    """
+
+    omega: np.ndarray
+    shapes: np.ndarray
+    participation: np.ndarray
+    effective_mass: np.ndarray
+    total_mass: float
+    n_rigid: int
+    method: str
+    n_iter: int = 0
+    system_name: str = ""
+    dof_labels: tuple[str, ...] = field(default=(), repr=False)
+
+    @property
+    def n_modes(self) -> int:
+        """Number of modes held."""
+        return len(self.omega)
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """Natural frequencies [Hz]."""
+        return self.omega / (2 * np.pi)
+
+    @property
+    def effective_mass_fraction(self) -> np.ndarray:
+        """Effective modal mass as a fraction of the translational mass."""
+        return self.effective_mass / self.total_mass
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{w:.6g}" for w in self.omega[:6]) + (", ..." if self.n_modes > 6 else "")
+        return f"ModalResult({self.system_name!r}, {self.n_modes} modes, omega=[{shown}] rad/s, method={self.method!r})"
+
+
+def _normalise(system: LinearSystem, shapes: np.ndarray) -> np.ndarray:
+    MPhi = system.M @ shapes
+    norms = np.sqrt(np.einsum("ij,ij->j", shapes, MPhi))
+    shapes = shapes / norms
+    trans = system.base_influence != 0
+    ref = np.where(trans[:, None], shapes, 0.0) if trans.any() else shapes
+    idx = np.argmax(np.abs(ref), axis=0)
+    signs = np.sign(ref[idx, np.arange(shapes.shape[1])])
+    signs[signs == 0] = 1.0
+    return shapes * signs
+
+
+def _dense(system: LinearSystem, n: int) -> tuple[np.ndarray, np.ndarray]:
+    lam, vec = sla.eigh(system.dense("K"), system.dense("M"), subset_by_index=[0, n - 1])
+    return lam, vec
+
+
+def _shift_invert(system: LinearSystem, n: int, sigma: float | None) -> tuple[np.ndarray, np.ndarray, int]:
+    K = sp.csc_array(system.K) if system.is_sparse else sp.csc_array(system.dense("K"))
+    M = sp.csc_array(system.M) if system.is_sparse else sp.csc_array(system.dense("M"))
+    if sigma is None:
+        # A small negative shift keeps K - sigma M positive definite with rigid modes present.
+        d = K.diagonal() / M.diagonal()
+        sigma = -1e-6 * float(np.min(d[d > 0])) if np.any(d > 0) else -1.0
+    lu = spla.splu((K - sigma * M).tocsc())
+    count = 0
+
+    def op(v: np.ndarray) -> np.ndarray:
+        nonlocal count
+        count += 1
+        return lu.solve(np.ravel(v))
+
+    OPinv = spla.LinearOperator(K.shape, matvec=op, dtype=float)
+    v0 = np.cos(np.arange(K.shape[0]) * 0.7) + 1.0
+    lam, vec = spla.eigsh(K, k=n, M=M, sigma=sigma, which="LM", OPinv=OPinv, v0=v0)
+    return lam, vec, count
+
+
+def modes(system: LinearSystem, n: int | None = None, *, method: str = "auto", sigma: float | None = None) -> ModalResult:
+    """Undamped natural frequencies and mass-normalised mode shapes.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system; its damping is ignored.
+    n : int, optional
+        Number of lowest modes. Default: every mode for systems of up to
+        400 DOFs, else 10.
+    method : {"auto", "dense", "shift-invert", "flexibility"}
+        Eigensolver (see the module docstring).
+    sigma : float, optional
+        Shift [rad^2/s^2] of the ``"shift-invert"`` solver.
+
+    Returns
+    -------
+    ModalResult
+
+    Notes
+    -----
+    .. math:: K \\phi_j = \\omega_j^2 M \\phi_j, \\qquad \\phi_j^T M \\phi_k = \\delta_{jk}
+    """
+    _checks.one_of("method", method, METHODS, AnalysisError)
+    n_dof = system.n_dof
+    if n is None:
+        n = n_dof if n_dof <= DENSE_LIMIT else min(10, n_dof)
+    n = _checks.count("n", n, 1, AnalysisError)
+    if n > n_dof:
+        raise AnalysisError(f"n must be at most the number of DOFs ({n_dof}), got {n}")
+    if method == "auto":
+        if system.mesh is not None and n < n_dof - 2 and n_dof >= 12:
+            method = "flexibility"
+        elif n_dof <= DENSE_LIMIT or n >= n_dof - 1:
+            method = "dense"
+        else:
+            method = "shift-invert"
+    n_iter = 0
+    if method == "dense":
+        lam, vec = _dense(system, n)
+        omega = np.sqrt(np.clip(lam, 0.0, None))
+    elif method == "shift-invert":
+        if n >= n_dof - 1:
+            raise AnalysisError(f"n must be below n_dof - 1 = {n_dof - 1} for method='shift-invert', got {n}")
+        lam, vec, n_iter = _shift_invert(system, n, sigma)
+        order = np.argsort(lam)
+        lam, vec = lam[order], vec[:, order]
+        omega = np.sqrt(np.clip(lam, 0.0, None))
+    else:
+        if system.mesh is None:
+            raise AnalysisError("method='flexibility' needs a beam system (built by febeam.beam.Beam)")
+        if n >= n_dof - 2:
+            raise AnalysisError(f"n must be below n_dof - 2 = {n_dof - 2} for method='flexibility', got {n}")
+        omega, vec, n_iter = lowest_modes(system, n)
+    # Rigid-body modes: zero up to round-off relative to the spectrum's scale.
+    scale = omega[-1] if omega[-1] > 0 else 1.0
+    n_rigid = int(np.sum(omega <= 1e-6 * scale)) if method != "flexibility" else int(np.sum(omega == 0.0))
+    omega = np.where(np.arange(len(omega)) < n_rigid, 0.0, omega)
+    shapes = _normalise(system, vec)
+    gamma = shapes.T @ (system.M @ system.base_influence)
+    return ModalResult(
+        omega=omega,
+        shapes=shapes,
+        participation=gamma,
+        effective_mass=gamma**2,
+        total_mass=system.translational_mass,
+        n_rigid=n_rigid,
+        method=method,
+        n_iter=n_iter,
+        system_name=system.name,
+        dof_labels=system.dof_labels,
+    )

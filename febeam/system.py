@@ -1,0 +1,279 @@
+"""The common currency of febeam: an immutable linear structural system.
+
+Every builder (beam finite elements, lumped chains) produces a
+:class:`LinearSystem`; every analysis (modes, poles, transient, Q_eff)
+consumes one.  It holds the mass, damping and stiffness matrices of
+
+.. math:: M \\ddot x + C \\dot x + K x = f(t),
+
+the names of the degrees of freedom, the influence vector of a rigid
+translation of the supports (for base excitation), and, for beams, the mesh.
+It is never modified: ``with_damping``, ``with_rayleigh`` and
+``without_damping`` return new systems.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from .errors import ModelError
+
+Matrix = Any  # numpy.ndarray or a scipy.sparse array, shape (n_dof, n_dof)
+
+
+@dataclass(frozen=True)
+class RayleighDamping:
+    """Rayleigh damping :math:`C = \\alpha M + \\beta K`.
+
+    Attributes
+    ----------
+    alpha : float
+        Mass-proportional coefficient [1/s].
+    beta : float
+        Stiffness-proportional coefficient [s].
+    """
+
+    alpha: float
+    beta: float
+
+    def zeta(self, omega: np.ndarray) -> np.ndarray:
+        """Damping ratio of a mode of natural frequency ``omega`` [rad/s]."""
+        omega = np.asarray(omega, dtype=float)
+        return self.alpha / (2.0 * omega) + self.beta * omega / 2.0
+
+
+@dataclass(frozen=True)
+class ModalDamping:
+    """Per-mode damping ratios (classical damping built from the modes).
+
+    Attributes
+    ----------
+    zeta : tuple of float
+        Damping ratio of modes 1, 2, ...; modes beyond the list take the last value.
+    """
+
+    zeta: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class BeamMesh:
+    """Geometry of a meshed Euler–Bernoulli beam, carried by its system.
+
+    Attributes
+    ----------
+    node_x : ndarray, shape (n_nodes,)
+        Node positions along the beam [m], from the left end (x = 0).
+    EI : ndarray, shape (n_elements,)
+        Bending stiffness of each element [N m^2].
+    rhoA : ndarray, shape (n_elements,)
+        Mass per unit length of each element [kg/m].
+    supports : tuple of str
+        Support at the left (x = 0) and right (x = L) ends.
+    dof_map : ndarray of int, shape (n_nodes, 2)
+        Index into the system's DOFs of (w, theta) at each node; -1 where the
+        support constrains it.
+    mass_kind : str
+        ``"consistent"`` or ``"lumped"``.
+    """
+
+    node_x: np.ndarray
+    EI: np.ndarray
+    rhoA: np.ndarray
+    supports: tuple[str, str]
+    dof_map: np.ndarray
+    mass_kind: str = "consistent"
+
+    @property
+    def length(self) -> float:
+        """Beam length [m]."""
+        return float(self.node_x[-1] - self.node_x[0])
+
+    @property
+    def n_elements(self) -> int:
+        """Number of elements."""
+        return len(self.node_x) - 1
+
+    @property
+    def h(self) -> np.ndarray:
+        """Element lengths [m], shape (n_elements,)."""
+        return np.diff(self.node_x)
+
+
+def _as_matrix(name: str, A: Matrix) -> Matrix:
+    if sp.issparse(A):
+        A = sp.csr_array(A, dtype=float)
+    else:
+        A = np.array(A, dtype=float)
+        A.setflags(write=False)
+    if A.ndim != 2 or A.shape[0] != A.shape[1]:
+        raise ModelError(f"{name} must be a square matrix, got shape {A.shape}")
+    data = A.data if sp.issparse(A) else A
+    if not np.all(np.isfinite(data)):
+        raise ModelError(f"{name} contains non-finite entries")
+    return A
+
+
+def _is_symmetric(A: Matrix) -> bool:
+    if sp.issparse(A):
+        d = A - A.T
+        scale = abs(A).max() if A.nnz else 0.0
+        return (abs(d).max() if d.nnz else 0.0) <= 1e-12 * max(scale, 1e-300)
+    scale = np.abs(A).max() if A.size else 0.0
+    return bool(np.abs(A - A.T).max() <= 1e-12 * max(scale, 1e-300)) if A.size else True
+
+
+@dataclass(frozen=True, eq=False)
+class LinearSystem:
+    """An immutable linear structural system ``M x'' + C x' + K x = f``.
+
+    Parameters
+    ----------
+    M, K : ndarray or scipy.sparse array, shape (n_dof, n_dof)
+        Mass [kg, kg m^2 on rotations] and stiffness [N/m, N m/rad] matrices;
+        symmetric, M positive definite, K positive semi-definite.
+    C : ndarray or scipy.sparse array, shape (n_dof, n_dof), optional
+        Viscous damping matrix [N s/m]. ``None`` means undamped.
+    dof_labels : tuple of str, optional
+        One name per DOF (beams: ``"w3"``, ``"theta3"`` for node 3).
+        Defaults to ``"x1"``, ``"x2"``, ...
+    base_influence : ndarray, shape (n_dof,), optional
+        Displacement of each DOF under a unit rigid translation of the supports
+        (the vector ``r`` of the base-excitation load ``-M r a_b``).
+        Defaults to all ones.
+    damping : RayleighDamping or ModalDamping, optional
+        How ``C`` was made, when it was made by a rule; lets analyses take the
+        exact proportional-damping shortcut. ``None`` for a general ``C``.
+    mesh : BeamMesh, optional
+        Beam geometry (for loads and outputs at a position along the beam).
+    name : str
+        A short description, shown in reports.
+    """
+
+    M: Matrix
+    K: Matrix
+    C: Matrix | None = None
+    dof_labels: tuple[str, ...] = ()
+    base_influence: np.ndarray | None = None
+    damping: RayleighDamping | ModalDamping | None = None
+    mesh: BeamMesh | None = None
+    name: str = "system"
+    meta: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self) -> None:
+        M = _as_matrix("M", self.M)
+        K = _as_matrix("K", self.K)
+        n = M.shape[0]
+        if K.shape != M.shape:
+            raise ModelError(f"K must have the shape of M {M.shape}, got {K.shape}")
+        if not _is_symmetric(M):
+            raise ModelError("M must be symmetric")
+        if not _is_symmetric(K):
+            raise ModelError("K must be symmetric")
+        object.__setattr__(self, "M", M)
+        object.__setattr__(self, "K", K)
+        if self.C is not None:
+            C = _as_matrix("C", self.C)
+            if C.shape != M.shape:
+                raise ModelError(f"C must have the shape of M {M.shape}, got {C.shape}")
+            object.__setattr__(self, "C", C)
+        labels = tuple(self.dof_labels) or tuple(f"x{i + 1}" for i in range(n))
+        if len(labels) != n:
+            raise ModelError(f"dof_labels must have {n} entries, got {len(labels)}")
+        if len(set(labels)) != n:
+            raise ModelError("dof_labels must be unique")
+        object.__setattr__(self, "dof_labels", labels)
+        r = np.ones(n) if self.base_influence is None else np.array(self.base_influence, dtype=float)
+        if r.shape != (n,):
+            raise ModelError(f"base_influence must have shape ({n},), got {r.shape}")
+        r.setflags(write=False)
+        object.__setattr__(self, "base_influence", r)
+
+    # ----------------------------------------------------------------- sizes
+    @property
+    def n_dof(self) -> int:
+        """Number of degrees of freedom."""
+        return self.M.shape[0]
+
+    @property
+    def is_sparse(self) -> bool:
+        """True when the matrices are scipy.sparse arrays."""
+        return sp.issparse(self.M)
+
+    @property
+    def is_damped(self) -> bool:
+        """True when a damping matrix is present."""
+        return self.C is not None
+
+    def dof(self, label: str) -> int:
+        """Index of the DOF named ``label``."""
+        try:
+            return self.dof_labels.index(label)
+        except ValueError:
+            shown = ", ".join(self.dof_labels[:8]) + (", ..." if self.n_dof > 8 else "")
+            raise ModelError(f"dof {label!r} is not a DOF of {self.name!r}; DOFs are {shown}") from None
+
+    # ------------------------------------------------------------- matrices
+    def dense(self, which: str) -> np.ndarray:
+        """Dense copy of ``"M"``, ``"C"`` or ``"K"`` (zeros for an undamped C)."""
+        A = getattr(self, which)
+        if A is None:
+            return np.zeros((self.n_dof, self.n_dof))
+        return A.toarray() if sp.issparse(A) else np.array(A)
+
+    def damping_matrix(self) -> Matrix:
+        """``C``, or a zero matrix of the right kind when undamped."""
+        if self.C is not None:
+            return self.C
+        return sp.csr_array((self.n_dof, self.n_dof)) if self.is_sparse else np.zeros((self.n_dof,) * 2)
+
+    @property
+    def translational_mass(self) -> float:
+        """Mass moving with a rigid translation of the supports, r^T M r [kg]."""
+        r = self.base_influence
+        return float(r @ (self.M @ r))
+
+    # ------------------------------------------------------- new systems
+    def replace(self, **changes: Any) -> "LinearSystem":
+        """A copy with the given fields replaced (the original is unchanged)."""
+        return dataclasses.replace(self, **changes)
+
+    def with_damping(self, C: Matrix, damping: RayleighDamping | ModalDamping | None = None) -> "LinearSystem":
+        """A copy with damping matrix ``C`` [N s/m] (a general, non-proportional C by default)."""
+        return self.replace(C=C, damping=damping)
+
+    def with_rayleigh(self, alpha: float, beta: float) -> "LinearSystem":
+        """A copy with Rayleigh damping ``C = alpha M + beta K``.
+
+        Parameters
+        ----------
+        alpha : float
+            Mass-proportional coefficient [1/s].
+        beta : float
+            Stiffness-proportional coefficient [s].
+        """
+        from ._checks import finite
+
+        alpha = finite("alpha", alpha)
+        beta = finite("beta", beta)
+        C = alpha * self.M + beta * self.K
+        return self.replace(C=C, damping=RayleighDamping(alpha, beta))
+
+    def without_damping(self) -> "LinearSystem":
+        """A copy with no damping."""
+        return self.replace(C=None, damping=None)
+
+    def __repr__(self) -> str:
+        kind = "sparse" if self.is_sparse else "dense"
+        if self.damping is not None:
+            damp = repr(self.damping)
+        elif self.C is not None:
+            damp = "general C"
+        else:
+            damp = "undamped"
+        beam = f", {self.mesh.n_elements} beam elements {self.mesh.supports}" if self.mesh else ""
+        return f"LinearSystem({self.name!r}, n_dof={self.n_dof}, {kind}, {damp}{beam})"
