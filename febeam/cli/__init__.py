@@ -1,0 +1,1 @@
+"""The ``febeam`` command line: a thin shell over the public API."""

@@ -1,0 +1,90 @@
+"""Entry point of the ``febeam`` command.
+
+Each subcommand is a module ``febeam.cli.<name>`` with ``HELP`` (one line),
+``add_args(parser)`` and ``run(args) -> int``.  Errors a user can fix (a bad
+model file, an invalid option) print one line on stderr and exit with code 2;
+no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+import warnings
+
+from ..errors import FebeamError
+
+SUBCOMMANDS = ("modes", "poles", "simulate", "sweep", "qeff", "run", "validate", "export")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # argparse's own errors: one line, exit 2
+        raise _UsageError(f"{self.prog}: {message}")
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _subcommand_modules():
+    for name in SUBCOMMANDS:
+        try:
+            yield name, importlib.import_module(f"febeam.cli.{name.replace('-', '_')}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"febeam.cli.{name.replace('-', '_')}":
+                raise
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every available subcommand."""
+    from .. import __version__
+
+    parser = _Parser(prog="febeam", description="Finite-element modal and transient analysis of beams "
+                     "under complex-frequency excitation (SI units, rad/s).")
+    parser.add_argument("--version", action="version", version=f"febeam {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, module in _subcommand_modules():
+        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
+        module.add_args(p)
+        p.set_defaults(_run=module.run)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default: ``sys.argv[1:]``); return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except _UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return 2
+    if not getattr(args, "command", None):
+        parser.print_help(sys.stderr)
+        return 2
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("default")
+            warnings.showwarning = _show_warning
+            return int(args._run(args) or 0)
+    except (FebeamError, ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as exc:
+        print(f"febeam {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"febeam {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _one_line(exc: BaseException) -> str:
+    text = str(exc) or type(exc).__name__
+    if isinstance(exc, FileNotFoundError) and exc.filename:
+        text = f"no such file: {exc.filename}"
+    return " ".join(text.split())
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"warning: {_one_line(message) if isinstance(message, BaseException) else message}", file=sys.stderr)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
