@@ -41,6 +41,9 @@ class RayleighDamping:
     alpha: float
     beta: float
 
+    def __repr__(self) -> str:
+        return f"RayleighDamping(alpha={self.alpha:.6g} 1/s, beta={self.beta:.6g} s)"
+
     def zeta(self, omega: np.ndarray) -> np.ndarray:
         """Damping ratio of a mode of natural frequency ``omega`` [rad/s]."""
         omega = np.asarray(omega, dtype=float)

@@ -1,0 +1,639 @@
+"""TOML model files: loading, validation and the :class:`Model` they describe.
+
+The schema is documented in ``models/README.md``.  Loading validates every
+field: unknown keys, wrong types, non-positive dimensions, damping ratios
+outside [0, 1) and the like raise :class:`~febeam.errors.ModelError` with a
+message naming the file, the field, the value and what is allowed.
+
+A loaded :class:`Model` holds the assembled system — calibrated to the
+measured frequency when the file asks for it, and damped as the file says —
+together with the measurements, the calibration report and the experiment
+(excitation) and sweep that the file describes.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .beam import SUPPORTS, Beam, PointMass
+from .calibration import MISMATCH_TOLERANCE, CalibrationResult, CalibrationWarning, calibrate_modulus
+from .damping import RayleighFit, fit_rayleigh, with_modal_damping
+from .errors import FebeamError, ModelError
+from .lumped import chain
+from .modal.modes import modes
+from .system import LinearSystem
+
+EXCITATIONS = ("force", "base")
+SIGNALS = ("burst", "cf")
+DAMPING_MODELS = ("rayleigh", "modal", "none")
+RAYLEIGH_RULES = ("stiffness", "mass")
+
+_TOP = ("model", "beam", "chain", "measured", "calibration", "damping", "experiment", "sweep")
+
+
+# ---------------------------------------------------------------- results
+@dataclass(frozen=True)
+class Measured:
+    """Measured natural frequency and damping ratio of one mode, test by test.
+
+    Attributes
+    ----------
+    omega_n : tuple of float
+        Natural frequency of each test [rad/s].
+    zeta : tuple of float
+        Damping ratio of each test.
+    mode : int
+        The elastic mode (1-based) that was measured.
+    """
+
+    omega_n: tuple[float, ...]
+    zeta: tuple[float, ...]
+    mode: int = 1
+
+    @property
+    def omega_n_mean(self) -> float:
+        """Mean measured natural frequency [rad/s]."""
+        return float(np.mean(self.omega_n))
+
+    @property
+    def omega_n_sd(self) -> float:
+        """Sample standard deviation (ddof = 1) of the natural frequency [rad/s]."""
+        return float(np.std(self.omega_n, ddof=1)) if len(self.omega_n) > 1 else 0.0
+
+    @property
+    def zeta_mean(self) -> float:
+        """Mean measured damping ratio."""
+        return float(np.mean(self.zeta))
+
+    @property
+    def zeta_sd(self) -> float:
+        """Sample standard deviation (ddof = 1) of the damping ratio."""
+        return float(np.std(self.zeta, ddof=1)) if len(self.zeta) > 1 else 0.0
+
+    @property
+    def omega_i_star(self) -> float:
+        """Optimal decay exponent from the measurement, zeta_mean * omega_n_mean [rad/s] (eq. 2-8)."""
+        return self.zeta_mean * self.omega_n_mean
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """The tone-burst (or complex-frequency) test a model file describes.
+
+    Attributes
+    ----------
+    excitation : str
+        ``"force"`` (a point force) or ``"base"`` (support acceleration).
+    position : float or None
+        Position of the force along a beam [m].
+    dof : str or None
+        DOF label of the force on a lumped system.
+    signal : str
+        ``"burst"`` (N-cycle sine-windowed burst, eq. expt_force) or ``"cf"``
+        (continuous F0 e^(-omega_i t) sin(omega0 t)).
+    omega0 : float
+        Centre (driving) frequency [rad/s].
+    cycles : int
+        Number of cycles N of the burst.
+    amplitude : float
+        F0 [N] for a force, base-acceleration amplitude [m/s^2] for ``"base"``.
+    omega_i : tuple of float or str
+        Decay exponents to run [rad/s]; the string ``"optimal"`` stands for
+        omega_i* of ``target_mode``.
+    duration : float
+        Record length [s].
+    dt : float
+        Sampling interval [s].
+    output : str or float
+        ``"tip"``, a position along the beam [m] or a DOF label.
+    target_mode : int
+        Mode whose optimal decay exponent is sought.
+    """
+
+    excitation: str
+    position: float | None
+    dof: str | None
+    signal: str
+    omega0: float
+    cycles: int
+    amplitude: float
+    omega_i: tuple[float | str, ...]
+    duration: float
+    dt: float
+    output: str | float
+    target_mode: int
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A sweep over decay exponent and driving frequency (Figs. 3-1, 2-4, 2-5).
+
+    Attributes
+    ----------
+    omega_i : tuple of float
+        (start, stop, step) of the decay exponent [rad/s], stop included.
+    omega0 : tuple of float
+        (start, stop, step) of the driving frequency [rad/s], stop included.
+    duration : float
+        Record length T [s].
+    dt : float
+        Time step [s].
+    force_dof, output_dof : str
+        DOF labels of the force and of the response.
+    amplitude : float
+        F0 [N].
+    """
+
+    omega_i: tuple[float, float, float]
+    omega0: tuple[float, float, float]
+    duration: float
+    dt: float
+    force_dof: str
+    output_dof: str
+    amplitude: float = 1.0
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """A model loaded from a TOML file.
+
+    Attributes
+    ----------
+    name : str
+        Short name.
+    description : str
+        One-line description.
+    system : LinearSystem
+        Assembled (calibrated, damped) system, ready for analysis.
+    beam : Beam or None
+        The calibrated beam, for beam models.
+    beam_uncalibrated : Beam or None
+        The beam with the file's table values.
+    measured : Measured or None
+    calibration : CalibrationResult or None
+    damping_fit : RayleighFit or None
+    mismatch : float or None
+        Relative frequency error of the table-value model against the
+        measurement, (omega_FE - omega_meas) / omega_meas.
+    experiment : Experiment or None
+    sweep : SweepSpec or None
+    path : Path or None
+        File the model came from.
+    """
+
+    name: str
+    description: str
+    system: LinearSystem
+    beam: Beam | None = None
+    beam_uncalibrated: Beam | None = None
+    measured: Measured | None = None
+    calibration: CalibrationResult | None = None
+    damping_fit: RayleighFit | None = None
+    mismatch: float | None = None
+    experiment: Experiment | None = None
+    sweep: SweepSpec | None = None
+    path: Path | None = None
+
+    def report(self) -> list[str]:
+        """Lines describing the model, the calibration and the damping, for people."""
+        lines = [f"model {self.name}: {self.description}".rstrip(": "), f"  {self.system!r}"]
+        if self.measured is not None:
+            m = self.measured
+            lines.append(
+                f"  measured mode {m.mode}: omega_n = {m.omega_n_mean:.4g} rad/s (sd {m.omega_n_sd:.3g}), "
+                f"zeta = {m.zeta_mean:.5g} (sd {m.zeta_sd:.3g}), omega_i* = {m.omega_i_star:.4g} rad/s"
+            )
+        if self.calibration is not None:
+            lines.extend("  " + s for s in self.calibration.report().splitlines())
+        elif self.mismatch is not None:
+            lines.append(
+                f"  uncalibrated: FE mode {self.measured.mode} is off the measurement by {100 * self.mismatch:+.2f} %"
+            )
+        if self.damping_fit is not None:
+            f = self.damping_fit
+            lines.append(f"  Rayleigh damping: alpha = {f.alpha:.6g} 1/s, beta = {f.beta:.6g} s ({f.rule})")
+        return lines
+
+    def __repr__(self) -> str:
+        return f"Model({self.name!r}, {self.system!r})"
+
+
+# -------------------------------------------------------------- validation
+class _Table:
+    """A TOML table with typed, checked access; rejects keys nobody read."""
+
+    def __init__(self, data: Any, where: str, src: str) -> None:
+        if not isinstance(data, dict):
+            raise ModelError(f"{src}: [{where}] must be a table, got {type(data).__name__}")
+        self.data = data
+        self.where = where
+        self.src = src
+        self.used: set[str] = set()
+
+    def err(self, key: str, msg: str) -> ModelError:
+        return ModelError(f"{self.src}: [{self.where}] {key} {msg}")
+
+    def has(self, key: str) -> bool:
+        return key in self.data
+
+    def get(self, key: str, default: Any = ...) -> Any:
+        self.used.add(key)
+        if key not in self.data:
+            if default is ...:
+                raise ModelError(f"{self.src}: [{self.where}] is missing the required key {key!r}")
+            return default
+        return self.data[key]
+
+    def number(self, key: str, default: Any = ..., *, positive: bool = False, minimum: float | None = None) -> float:
+        v = self.get(key, default)
+        if v is None:
+            return v
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.err(key, f"must be a number, got {v!r} ({type(v).__name__})")
+        v = float(v)
+        if not math.isfinite(v):
+            raise self.err(key, f"must be finite, got {v!r}")
+        if positive and v <= 0:
+            raise self.err(key, f"must be > 0, got {v!r}")
+        if minimum is not None and v < minimum:
+            raise self.err(key, f"must be >= {minimum}, got {v!r}")
+        return v
+
+    def integer(self, key: str, default: Any = ..., *, minimum: int = 1) -> int:
+        v = self.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise self.err(key, f"must be an integer >= {minimum}, got {v!r} ({type(v).__name__})")
+        if v < minimum:
+            raise self.err(key, f"must be an integer >= {minimum}, got {v!r}")
+        return v
+
+    def string(self, key: str, default: Any = ..., *, allowed: tuple[str, ...] | None = None) -> str:
+        v = self.get(key, default)
+        if v is None:
+            return v
+        if not isinstance(v, str):
+            raise self.err(key, f"must be a string, got {v!r} ({type(v).__name__})")
+        if allowed is not None and v not in allowed:
+            raise self.err(key, f"must be one of {', '.join(repr(a) for a in allowed)}, got {v!r}")
+        return v
+
+    def numbers(self, key: str, default: Any = ..., *, positive: bool = False, nonneg: bool = False,
+                length: int | None = None) -> tuple[float, ...]:
+        v = self.get(key, default)
+        if not isinstance(v, list):
+            raise self.err(key, f"must be a list of numbers, got {v!r} ({type(v).__name__})")
+        if length is not None and len(v) != length:
+            raise self.err(key, f"must have {length} entries, got {len(v)}")
+        if not v:
+            raise self.err(key, "must not be empty")
+        out = []
+        for j, x in enumerate(v):
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
+                raise self.err(f"{key}[{j}]", f"must be a finite number, got {x!r}")
+            if positive and x <= 0:
+                raise self.err(f"{key}[{j}]", f"must be > 0, got {x!r}")
+            if nonneg and x < 0:
+                raise self.err(f"{key}[{j}]", f"must be >= 0, got {x!r}")
+            out.append(float(x))
+        return tuple(out)
+
+    def table(self, key: str) -> "_Table | None":
+        self.used.add(key)
+        if key not in self.data:
+            return None
+        return _Table(self.data[key], f"{self.where}.{key}" if self.where else key, self.src)
+
+    def finish(self) -> None:
+        unknown = sorted(set(self.data) - self.used)
+        if unknown:
+            allowed = ", ".join(sorted(self.used))
+            raise ModelError(
+                f"{self.src}: [{self.where}] has unknown key {unknown[0]!r}; allowed keys are: {allowed}"
+            )
+
+
+def _zeta(t: _Table, key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise t.err(key, f"must be a number, got {value!r}")
+    if not 0.0 <= value < 1.0:
+        raise t.err(key, f"must satisfy 0 <= zeta < 1 (underdamped), got {value!r}")
+    return float(value)
+
+
+# ----------------------------------------------------------------- parsing
+def _parse_beam(t: _Table) -> Beam:
+    length = t.number("length", positive=True)
+    E = t.number("E", positive=True)
+    rho = t.number("rho", positive=True)
+    t.number("poisson", None)  # informational (Euler–Bernoulli ignores it)
+    n = t.integer("n_elements", 40, minimum=1)
+    sup = t.get("supports", ["clamped", "free"])
+    if not isinstance(sup, list) or len(sup) != 2 or not all(isinstance(s, str) for s in sup):
+        raise t.err("supports", f"must be a list of two support names (left, right), got {sup!r}")
+    for side, s in zip(("left", "right"), sup):
+        if s not in SUPPORTS:
+            raise t.err("supports", f"({side}) must be one of {', '.join(map(repr, SUPPORTS))}, got {s!r}")
+    mass = t.string("mass", "consistent", allowed=("consistent", "lumped"))
+    name = t.get("name", None)
+    pms = []
+    raw = t.get("point_masses", [])
+    if not isinstance(raw, list):
+        raise t.err("point_masses", f"must be a list of tables {{x, mass, rotary_inertia}}, got {raw!r}")
+    for j, item in enumerate(raw):
+        p = _Table(item, f"{t.where}.point_masses[{j}]", t.src)
+        x = p.number("x", minimum=0.0)
+        if x > length * (1 + 1e-12):
+            raise p.err("x", f"must lie on the beam, 0 <= x <= length = {length}, got {x!r}")
+        pm = PointMass(x, p.number("mass", positive=True), p.number("rotary_inertia", 0.0, minimum=0.0))
+        p.finish()
+        pms.append(pm)
+    has_rect = t.has("width") or t.has("thickness")
+    has_gen = t.has("area") or t.has("inertia")
+    if has_rect and has_gen:
+        raise ModelError(f"{t.src}: [{t.where}] gives both width/thickness and area/inertia; give one pair")
+    common = dict(n_elements=n, supports=tuple(sup), point_masses=tuple(pms), mass=mass)
+    try:
+        if has_gen:
+            beam = Beam(length=length, E=E, rho=rho, A=t.number("area", positive=True),
+                        I=t.number("inertia", positive=True), **common)
+        else:
+            beam = Beam.rectangular(length, t.number("width", positive=True), t.number("thickness", positive=True),
+                                    E, rho, **common)
+    except ModelError as exc:
+        raise ModelError(f"{t.src}: [{t.where}] {exc}") from None
+    if name is not None:
+        beam = beam.replace(name=str(name))
+    return beam
+
+
+def _parse_chain(t: _Table, name: str) -> LinearSystem:
+    m = t.numbers("m", positive=True)
+    k = t.numbers("k", positive=True, length=len(m))
+    c = t.numbers("c", [0.0] * len(m), nonneg=True, length=len(m))
+    labels = t.get("labels", None)
+    if labels is not None and (not isinstance(labels, list) or not all(isinstance(s, str) for s in labels)
+                               or len(labels) != len(m) or len(set(labels)) != len(labels)):
+        raise t.err("labels", f"must be a list of {len(m)} distinct strings, got {labels!r}")
+    return chain(m, k, c if any(c) else None, labels=labels, name=name)
+
+
+def _parse_measured(t: _Table) -> Measured:
+    w = t.numbers("omega_n", positive=True)
+    zraw = t.get("zeta")
+    if not isinstance(zraw, list) or not zraw:
+        raise t.err("zeta", f"must be a non-empty list of damping ratios, got {zraw!r}")
+    z = tuple(_zeta(t, f"zeta[{j}]", v) for j, v in enumerate(zraw))
+    mode = t.integer("mode", 1)
+    # Stated summary values (as printed in the paper) are checked against the tests.
+    for key, values in (("zeta_mean", z), ("omega_n_mean", w)):
+        if t.has(key):
+            stated = t.number(key, positive=True)
+            mean = float(np.mean(values))
+            if abs(stated - mean) > 0.01 * mean:
+                raise t.err(key, f"= {stated} disagrees with the mean of the tests ({mean:.6g}) by more than 1 %")
+    for key, values in (("zeta_sd", z), ("omega_n_sd", w)):
+        if t.has(key):
+            t.number(key, minimum=0.0)
+    return Measured(w, z, mode)
+
+
+def _range(t: _Table, key: str) -> tuple[float, float, float]:
+    v = t.numbers(key, length=3)
+    start, stop, step = v
+    if step <= 0:
+        raise t.err(key, f"step must be > 0, got {step!r}")
+    if stop < start:
+        raise t.err(key, f"stop must be >= start, got start={start!r}, stop={stop!r}")
+    return start, stop, step
+
+
+def _parse_experiment(t: _Table, system: LinearSystem, beam: Beam | None) -> Experiment:
+    exc = t.string("excitation", allowed=EXCITATIONS)
+    position = dof = None
+    if exc == "force":
+        if beam is not None:
+            position = t.number("position", minimum=0.0)
+            if position > beam.length:
+                raise t.err("position", f"must lie on the beam, 0 <= x <= {beam.length}, got {position!r}")
+        else:
+            dof = t.string("dof")
+            if dof not in system.dof_labels:
+                raise t.err("dof", f"must be one of {', '.join(system.dof_labels)}, got {dof!r}")
+    signal = t.string("signal", "burst", allowed=SIGNALS)
+    raw = t.get("omega_i", [0.0, "optimal"])
+    if not isinstance(raw, list) or not raw:
+        raise t.err("omega_i", f"must be a non-empty list of decay exponents [rad/s] or \"optimal\", got {raw!r}")
+    wi: list[float | str] = []
+    for j, v in enumerate(raw):
+        if v == "optimal":
+            wi.append(v)
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
+            raise t.err(f"omega_i[{j}]", f"must be a number >= 0 [rad/s] or \"optimal\", got {v!r}")
+        else:
+            wi.append(float(v))
+    output = t.get("output", "tip")
+    if isinstance(output, bool) or not isinstance(output, (str, int, float)):
+        raise t.err("output", f"must be \"tip\", a position [m] or a DOF label, got {output!r}")
+    if isinstance(output, str) and output != "tip" and output not in system.dof_labels:
+        raise t.err("output", f"must be \"tip\", a position [m] or one of the DOFs, got {output!r}")
+    if isinstance(output, (int, float)) and not isinstance(output, str):
+        if beam is None or not 0 <= output <= beam.length:
+            raise t.err("output", f"a position must lie on a beam, got {output!r}")
+        output = float(output)
+    duration = t.number("duration", positive=True)
+    dt = t.number("dt", positive=True)
+    if dt >= duration:
+        raise t.err("dt", f"must be smaller than duration = {duration}, got {dt!r}")
+    return Experiment(
+        excitation=exc, position=position, dof=dof, signal=signal,
+        omega0=t.number("omega0", positive=True), cycles=t.integer("cycles", 1, minimum=1),
+        amplitude=t.number("amplitude", positive=True), omega_i=tuple(wi), duration=duration, dt=dt,
+        output=output, target_mode=t.integer("target_mode", 1),
+    )
+
+
+def _parse_sweep(t: _Table, system: LinearSystem) -> SweepSpec:
+    def dof_key(key: str) -> str:
+        v = t.string(key, system.dof_labels[-1])
+        if v not in system.dof_labels:
+            raise t.err(key, f"must be one of {', '.join(system.dof_labels)}, got {v!r}")
+        return v
+
+    duration = t.number("duration", positive=True)
+    dt = t.number("dt", positive=True)
+    if dt >= duration:
+        raise t.err("dt", f"must be smaller than duration = {duration}, got {dt!r}")
+    return SweepSpec(
+        omega_i=_range(t, "omega_i"), omega0=_range(t, "omega0"), duration=duration, dt=dt,
+        force_dof=dof_key("force_dof"), output_dof=dof_key("output_dof"),
+        amplitude=t.number("amplitude", 1.0, positive=True),
+    )
+
+
+def _apply_damping(t: _Table | None, system: LinearSystem, measured: Measured | None,
+                   chain_model: bool) -> tuple[LinearSystem, RayleighFit | None]:
+    if t is None:
+        return system, None
+    model = t.string("model", allowed=DAMPING_MODELS)
+    if model == "none":
+        t.finish()
+        return system.without_damping(), None
+    if chain_model:
+        raise ModelError(f"{t.src}: [damping] is for beam models; a chain takes its dashpots from [chain] c")
+    raw = t.get("zeta")
+    if raw == "measured":
+        raw = ["measured"]
+    if not isinstance(raw, list) or not raw:
+        raise t.err("zeta", f"must be a list of damping ratios or \"measured\", got {raw!r}")
+    zs = []
+    for j, v in enumerate(raw):
+        if v == "measured":
+            if measured is None:
+                raise t.err(f"zeta[{j}]", "is \"measured\" but the file has no [measured] table")
+            zs.append(measured.zeta_mean)
+        else:
+            zs.append(_zeta(t, f"zeta[{j}]", v))
+    if model == "modal":
+        t.finish()
+        try:
+            return with_modal_damping(system, zs), None
+        except ModelError as exc:
+            raise ModelError(f"{t.src}: [damping] {exc}") from None
+    mode_idx = t.get("modes", list(range(1, len(zs) + 1)))
+    if not isinstance(mode_idx, list) or not all(isinstance(m, int) and not isinstance(m, bool) and m >= 1
+                                                  for m in mode_idx):
+        raise t.err("modes", f"must be a list of mode numbers >= 1, got {mode_idx!r}")
+    if len(mode_idx) != len(zs):
+        raise t.err("modes", f"must have one entry per zeta ({len(zs)}), got {len(mode_idx)}")
+    if len(set(mode_idx)) != len(mode_idx):
+        raise t.err("modes", f"must be distinct, got {mode_idx!r}")
+    rule = t.string("rule", "stiffness", allowed=RAYLEIGH_RULES)
+    t.finish()
+    res = modes(system, min(system.n_dof, max(mode_idx) + 4))
+    el = res.omega[res.n_rigid:]
+    if max(mode_idx) > len(el):
+        raise t.err("modes", f"must be at most {len(el)} for this model, got {max(mode_idx)}")
+    w = el[np.array(mode_idx) - 1]
+    try:
+        fit = fit_rayleigh(w, zs, rule=rule)
+    except FebeamError as exc:
+        raise ModelError(f"{t.src}: [damping] {exc}") from None
+    return system.with_rayleigh(fit.alpha, fit.beta), fit
+
+
+def load_model(path: str | Path) -> Model:
+    """Load, validate and build the model in a TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A model file (schema: ``models/README.md``).
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ModelError
+        On any invalid, missing or unknown field; the message names the file,
+        the field, the value and what is allowed.
+    FileNotFoundError
+        If the file does not exist.
+    """
+    path = Path(path)
+    src = str(path)
+    with open(path, "rb") as fh:
+        try:
+            data = tomllib.load(fh)
+        except tomllib.TOMLDecodeError as exc:
+            raise ModelError(f"{src}: not valid TOML: {exc}") from None
+    return model_from_dict(data, src, path)
+
+
+def model_from_dict(data: dict, src: str = "<model>", path: Path | None = None) -> Model:
+    """Build a :class:`Model` from parsed TOML ``data`` (see :func:`load_model`)."""
+    top = _Table(data, "", src)
+    for key in data:
+        if key not in _TOP:
+            raise ModelError(f"{src}: unknown table [{key}]; allowed tables are: {', '.join(_TOP)}")
+    meta = top.table("model")
+    if meta is None:
+        raise ModelError(f"{src}: the [model] table is required (with at least name = \"...\")")
+    name = meta.string("name")
+    description = meta.string("description", "")
+    meta.get("source", None)
+    meta.finish()
+    beam_t, chain_t = top.table("beam"), top.table("chain")
+    if (beam_t is None) == (chain_t is None):
+        raise ModelError(f"{src}: give exactly one of the tables [beam] or [chain]")
+    measured_t = top.table("measured")
+    measured = _parse_measured(measured_t) if measured_t is not None else None
+    if measured_t is not None:
+        measured_t.finish()
+
+    beam = beam0 = None
+    calibration = None
+    mismatch = None
+    if beam_t is not None:
+        beam0 = _parse_beam(beam_t)
+        beam_t.finish()
+        if beam0.name == "beam":
+            beam0 = beam0.replace(name=name)
+        beam = beam0
+        cal_t = top.table("calibration")
+        if measured is not None:
+            w_fe = modes(beam0.system(), min(beam0.system().n_dof, measured.mode + 3)).omega
+            el = w_fe[w_fe > 0]
+            mismatch = float(el[measured.mode - 1] / measured.omega_n_mean - 1)
+        if cal_t is not None:
+            cal_t.string("parameter", "E", allowed=("E",))  # the only calibrated parameter so far
+            target = cal_t.get("omega", "measured")
+            cal_mode = cal_t.integer("mode", measured.mode if measured else 1)
+            cal_t.finish()
+            if target == "measured":
+                if measured is None:
+                    raise ModelError(f"{src}: [calibration] omega = \"measured\" needs a [measured] table")
+                target = measured.omega_n_mean
+            elif isinstance(target, bool) or not isinstance(target, (int, float)) or target <= 0:
+                raise ModelError(f"{src}: [calibration] omega must be > 0 [rad/s] or \"measured\", got {target!r}")
+            calibration = calibrate_modulus(beam0, float(target), cal_mode)
+            beam = calibration.beam
+        elif mismatch is not None and abs(mismatch) > MISMATCH_TOLERANCE:
+            warnings.warn(
+                f"{src}: FE mode {measured.mode} differs from the measured {measured.omega_n_mean:.4g} rad/s by "
+                f"{100 * mismatch:+.1f} %; add a [calibration] table to match it",
+                CalibrationWarning, stacklevel=2,
+            )
+        system = beam.system()
+    else:
+        if top.table("calibration") is not None:
+            raise ModelError(f"{src}: [calibration] applies to beam models only")
+        system = _parse_chain(chain_t, name)
+        chain_t.finish()
+
+    system, fit = _apply_damping(top.table("damping"), system, measured, chain_model=beam is None)
+    system = system.replace(name=name)
+
+    exp_t = top.table("experiment")
+    experiment = None
+    if exp_t is not None:
+        experiment = _parse_experiment(exp_t, system, beam)
+        exp_t.finish()
+    sw_t = top.table("sweep")
+    sweep = None
+    if sw_t is not None:
+        sweep = _parse_sweep(sw_t, system)
+        sw_t.finish()
+    return Model(
+        name=name, description=description, system=system, beam=beam, beam_uncalibrated=beam0,
+        measured=measured, calibration=calibration, damping_fit=fit, mismatch=mismatch,
+        experiment=experiment, sweep=sweep, path=path,
+    )
