@@ -153,7 +153,8 @@ def _proportional(system: LinearSystem, n: int | None, mode_method: str) -> Pole
     omega_r = np.where(under, w * np.sqrt(np.clip(1 - zeta**2, 0, None)), 0.0)
     omega_i = np.where(under, zeta * w, w * (zeta - np.sqrt(np.clip(zeta**2 - 1, 0, None))))
     omega_n = w  # |s| = w for an underdamped mode; an overdamped one reports its undamped w
-    order = np.lexsort((omega_i, omega_r))
+    # Oscillating modes by omega_r ascending, then overdamped ones (omega_r = 0) by decay rate.
+    order = np.lexsort((omega_i, omega_r, ~under))
     return PoleResult(
         omega_n=omega_n[order],
         zeta=zeta[order],
@@ -168,7 +169,7 @@ def _proportional(system: LinearSystem, n: int | None, mode_method: str) -> Pole
 
 
 def _pencil(system: LinearSystem):
-    """Linearisation A y = s B y, y = (x, v): A = [[0, I], [-K, -C]], B = [[I, 0], [0, M]]."""
+    """Linearisation A y = mu B y, y = (x, mu x), s = gamma mu: A = [[0, I], [-K, -C]], B = [[I, 0], [0, M]] (scaled)."""
     n = system.n_dof
     if n > STATE_SPACE_DENSE_LIMIT:
         I = sp.eye_array(n, format="csr")
@@ -178,16 +179,22 @@ def _pencil(system: LinearSystem):
         Z = sp.csr_array((n, n))
         A = sp.block_array([[Z, I], [-K, -C]], format="csc")
         B = sp.block_array([[I, Z], [Z, M]], format="csc")
-        return A, B
+        return A, B, 1.0
+    # Dense: scale s = gamma mu (Fan, Lin & Van Dooren 2004) so that the blocks of the pencil are of
+    # comparable size; unscaled, QZ loses ~3 digits of omega_i* on a 40-element beam (|K|/|M| ~ 1e12).
+    K, C, M = system.dense("K"), system.dense("C"), system.dense("M")
+    nk, nc, nm = (np.linalg.norm(X, 1) for X in (K, C, M))
+    gamma = np.sqrt(nk / nm) if nk > 0 else 1.0
+    delta = 2.0 / (nk + nc * gamma) if nk + nc * gamma > 0 else 1.0
     I = np.eye(n)
     Z = np.zeros((n, n))
-    A = np.block([[Z, I], [-system.dense("K"), -system.dense("C")]])
-    B = np.block([[I, Z], [Z, system.dense("M")]])
-    return A, B
+    A = np.block([[Z, I], [-delta * K, -(delta * gamma) * C]])
+    B = np.block([[I, Z], [Z, (delta * gamma**2) * M]])
+    return A, B, gamma
 
 
 def _select(s: np.ndarray, vec: np.ndarray, n_dof: int, n: int | None):
-    """One entry per conjugate pair (Im s > 0), real poles paired; ordered by omega_r, then omega_i."""
+    """One entry per conjugate pair (Im s > 0), real poles paired; oscillating modes by omega_r, then overdamped."""
     scale = max(np.abs(s).max(), 1.0)
     tol = 1e-10 * scale
     osc = s.imag > tol
@@ -203,7 +210,10 @@ def _select(s: np.ndarray, vec: np.ndarray, n_dof: int, n: int | None):
     out_v = np.array(out_v).T if out_v else np.zeros((n_dof, 0), dtype=complex)
     omega_r = out_s.imag
     omega_i = -out_s.real
-    order = np.lexsort((np.round(omega_i, 12), np.round(omega_r / scale, 13)))
+    # Oscillating modes by omega_r ascending, then overdamped ones (omega_r = 0) by decay rate:
+    # sorting on omega_r alone would put every overdamped high mode before the lowest modes.
+    real = np.abs(out_s.imag) <= tol
+    order = np.lexsort((np.round(omega_i, 12), np.round(omega_r / scale, 13), real))
     if n is not None:
         order = order[:n]
     return out_s[order], out_v[:, order]
@@ -211,7 +221,7 @@ def _select(s: np.ndarray, vec: np.ndarray, n_dof: int, n: int | None):
 
 def _state_space(system: LinearSystem, n: int | None) -> PoleResult:
     n_dof = system.n_dof
-    A, B = _pencil(system)
+    A, B, gamma = _pencil(system)
     if sp.issparse(A):
         k = 10 if n is None else n
         # The lowest poles are the largest eigenvalues of (A)^{-1} B: shift-invert at 0.
@@ -228,8 +238,8 @@ def _state_space(system: LinearSystem, n: int | None) -> PoleResult:
             s, vec = exc.eigenvalues, exc.eigenvectors
         s_sel, v_sel = _select(s, vec, n_dof, k)
     else:
-        s, vec = sla.eig(A, B)
-        s_sel, v_sel = _select(s, vec, n_dof, n)
+        mu, vec = sla.eig(A, B)
+        s_sel, v_sel = _select(gamma * mu, vec, n_dof, n)
     omega_n = np.abs(s_sel)
     zeta = np.where(omega_n > 0, -s_sel.real / np.where(omega_n > 0, omega_n, 1.0), 0.0)
     over = np.abs(s_sel.imag) == 0
