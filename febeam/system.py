@@ -15,7 +15,7 @@ It is never modified: ``with_damping``, ``with_rayleigh`` and
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -165,7 +165,6 @@ class LinearSystem:
     damping: RayleighDamping | ModalDamping | None = None
     mesh: BeamMesh | None = None
     name: str = "system"
-    meta: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
         M = _as_matrix("M", self.M)
