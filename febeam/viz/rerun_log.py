@@ -1,0 +1,671 @@
+"""Rerun recordings (.rrd) of febeam results, written without a viewer.
+
+A recording holds, on a ``time`` timeline (a duration, in seconds):
+
+* ``/response/x/<key>`` -- the measured response x(t) [m] of each simulation;
+* ``/response/z/<key>`` -- the target response z(t) = e^(omega_i t) x(t) [m];
+* ``/excitation/F/<key>`` -- the applied load F(t) = e^(-omega_i t) f(t);
+* ``/excitation/f/<key>`` -- the target excitation f(t);
+* ``/beam/deflection/<key>`` -- the deflected structure as an animated 3-D line
+  strip (also on a ``frame`` sequence timeline), scaled for visibility; the
+  scale is in the strip's label and in the static ``deflection_scale`` value
+  of ``/beam/deflection``; ``/beam/undeformed/<key>`` is the structure at rest
+  beside it and ``/beam/markers/<key>`` marks where the load acts and where
+  the response is read;
+
+and, as static data shown on every timeline:
+
+* ``/modes/mode_<j>`` -- every computed mode shape (with ``/modes/undeformed_<j>``);
+* ``/frf/normalised/<key>`` and ``/frf/magnitude/<key>`` -- |H(omega)| of each
+  simulation on an ``omega_mrad_s`` sequence timeline (omega in mrad/s), and
+  ``/frf_bars/<key>`` -- the normalised curve as a bar chart against omega [rad/s];
+* ``/info/model`` and ``/info/qeff`` -- Markdown panels with the model summary
+  and the Q_eff table.
+
+``<key>`` names the decay exponent, e.g. ``omega_i_15_6`` for 15.6 rad/s.
+A default blueprint lays these out (3-D beam and modes, time series of the
+responses and loads, FRF, text).  Long series go through the columnar
+``send_columns``; nothing is logged sample by sample.
+
+The file is written under a temporary name and renamed when complete
+(:func:`febeam.atomic.atomic_path`).  A viewer is spawned only when asked and
+when one can start (:func:`viewer_can_spawn`); otherwise the recording is
+still written and the reason is reported.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import shutil
+import sys
+import uuid
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..atomic import atomic_path
+from ..errors import AnalysisError
+from ..system import LinearSystem
+from .shapes import node_positions, smooth_deflection
+
+APPLICATION_ID = "febeam"
+PALETTE = (
+    (31, 119, 180), (214, 39, 40), (44, 160, 44), (255, 127, 14),
+    (148, 103, 189), (140, 86, 75), (227, 119, 194), (23, 190, 207),
+)
+GREY = (150, 150, 150)
+
+
+# ------------------------------------------------------------------ inputs
+def omega_i_key(omega_i: float) -> str:
+    """Entity-path-safe name of a decay exponent: 15.6 -> ``"omega_i_15_6"``."""
+    text = f"{float(omega_i):.6g}".replace("-", "m").replace(".", "_").replace("+", "")
+    return f"omega_i_{text}"
+
+
+@dataclass(frozen=True, eq=False)
+class Trace:
+    """One simulated experiment at one decay exponent, as plain arrays.
+
+    Parameters
+    ----------
+    omega_i : float
+        Decay exponent of the excitation [rad/s].
+    t : ndarray, shape (n_t,)
+        Times [s].
+    x : ndarray, shape (n_t,)
+        Response at the output point [m].
+    F : ndarray, shape (n_t,)
+        Applied load [N] (or base acceleration [m/s^2]).
+    z, f : ndarray, shape (n_t,), optional
+        Target response and target excitation; default ``e^(omega_i t) x`` and
+        ``e^(omega_i t) F`` (eq. 2-10 and eq. 4-2 of the paper).
+    u : ndarray, shape (n_t, n_dof), optional
+        Displacement of every DOF [m, rad], for the animated structure.
+    output : str
+        What ``x`` is (e.g. ``"tip"`` or ``"w at x = 0.12 m"``), for legends.
+    load_at, output_at : float, optional
+        Positions along the structure of the load and the output [m], for markers.
+    load_unit : str
+        Unit of ``F``: ``"N"`` for a force, ``"m/s^2"`` for a base acceleration.
+    """
+
+    omega_i: float
+    t: np.ndarray
+    x: np.ndarray
+    F: np.ndarray
+    z: np.ndarray | None = None
+    f: np.ndarray | None = None
+    u: np.ndarray | None = None
+    output: str = "output"
+    load_at: float | None = None
+    output_at: float | None = None
+    load_unit: str = "N"
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.t, dtype=float)
+        if t.ndim != 1 or len(t) < 2:
+            raise AnalysisError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+        object.__setattr__(self, "t", t)
+        for name in ("x", "F", "z", "f"):
+            v = getattr(self, name)
+            if v is None:
+                continue
+            v = np.asarray(v, dtype=float)
+            if v.shape != t.shape:
+                raise AnalysisError(f"{name} must have the shape of t {t.shape}, got {v.shape}")
+            object.__setattr__(self, name, v)
+        gain = np.exp(float(self.omega_i) * (t - t[0]))
+        if self.z is None:
+            object.__setattr__(self, "z", gain * self.x)
+        if self.f is None:
+            object.__setattr__(self, "f", gain * self.F)
+        if self.u is not None:
+            u = np.asarray(self.u, dtype=float)
+            if u.ndim != 2 or u.shape[0] != len(t):
+                raise AnalysisError(f"u must have shape (n_t, n_dof) with n_t = {len(t)}, got {u.shape}")
+            object.__setattr__(self, "u", u)
+
+    @property
+    def key(self) -> str:
+        """Entity-path name of this trace (see :func:`omega_i_key`)."""
+        return omega_i_key(self.omega_i)
+
+    @property
+    def label(self) -> str:
+        """Legend text, e.g. ``"ωi = 15.6 rad/s"``."""
+        return f"ωi = {self.omega_i:.4g} rad/s"
+
+
+@dataclass(frozen=True, eq=False)
+class FrfCurve:
+    """An amplitude-frequency curve |H(omega)| at one decay exponent.
+
+    Parameters
+    ----------
+    omega_i : float
+        Decay exponent [rad/s].
+    omega : ndarray, shape (n,)
+        Frequencies [rad/s], increasing.
+    magnitude : ndarray, shape (n,)
+        |H(omega)| = |Z(omega) / F(omega)| [m/N] (or [m/(m/s^2)] for base excitation).
+    q_eff : float, optional
+        Effective quality factor of the curve, for the legend.
+    """
+
+    omega_i: float
+    omega: np.ndarray
+    magnitude: np.ndarray
+    q_eff: float | None = None
+
+    def __post_init__(self) -> None:
+        w = np.asarray(self.omega, dtype=float)
+        m = np.asarray(self.magnitude, dtype=float)
+        if w.ndim != 1 or m.shape != w.shape or len(w) < 2:
+            raise AnalysisError(f"omega and magnitude must be 1-D of equal length >= 2, got {w.shape} and {m.shape}")
+        if np.any(np.diff(w) <= 0):
+            raise AnalysisError("omega must be strictly increasing")
+        object.__setattr__(self, "omega", w)
+        object.__setattr__(self, "magnitude", m)
+
+    @property
+    def key(self) -> str:
+        """Entity-path name of this curve (see :func:`omega_i_key`)."""
+        return omega_i_key(self.omega_i)
+
+    @property
+    def label(self) -> str:
+        """Legend text, with Q_eff when known."""
+        q = "" if self.q_eff is None else f", Q_eff = {self.q_eff:.4g}"
+        return f"ωi = {self.omega_i:.4g} rad/s{q}"
+
+
+@dataclass(frozen=True)
+class RecordingInfo:
+    """What :func:`write_recording` did.
+
+    Attributes
+    ----------
+    path : Path
+        The .rrd file written.
+    recording_id : str
+        Rerun recording id.
+    deflection_scale : float or None
+        Factor applied to deflections drawn in ``/beam/deflection`` (None: no animation).
+    n_frames : int
+        Number of animation frames per trace.
+    spawned : bool
+        Whether a viewer was started.
+    message : str
+        Why no viewer was started, when one was asked for ("" otherwise).
+    entities : tuple of str
+        Entity paths logged.
+    """
+
+    path: Path
+    recording_id: str
+    deflection_scale: float | None
+    n_frames: int
+    spawned: bool
+    message: str
+    entities: tuple[str, ...] = field(default=(), repr=False)
+
+
+# ------------------------------------------------------------ the viewer
+def viewer_can_spawn() -> tuple[bool, str]:
+    """Whether a Rerun viewer can start here, and if not, why.
+
+    A viewer needs the ``rerun`` executable on PATH and, on Linux, a display
+    (``DISPLAY`` or ``WAYLAND_DISPLAY``).  Without a display ``rr.spawn``
+    does not fail but blocks for ~15 s and drops the data, so this check is
+    made first.
+
+    Returns
+    -------
+    ok : bool
+    reason : str
+        Empty when ``ok``; otherwise a sentence for the user.
+    """
+    if shutil.which("rerun") is None:
+        return False, "the 'rerun' viewer executable is not on PATH"
+    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        return False, "no display (neither DISPLAY nor WAYLAND_DISPLAY is set)"
+    return True, ""
+
+
+@contextlib.contextmanager
+def open_recording(path: str | os.PathLike, *, blueprint=None, recording_id: str | None = None,
+                   spawn: bool = False) -> Iterator[tuple[object, dict]]:
+    """Open a Rerun recording stream that writes ``path`` atomically.
+
+    Yields ``(rec, status)``: the ``rerun.RecordingStream`` and a dict with
+    ``recording_id``, ``spawned`` and ``message``.  On exit the stream is
+    disconnected (the file gets its footer) and renamed to ``path``; on an
+    exception nothing is left under ``path``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Output .rrd file.
+    blueprint : rerun.blueprint.Blueprint, optional
+        Default layout stored in the file.
+    recording_id : str, optional
+        Default: a fresh UUID.
+    spawn : bool
+        Also stream to a viewer, when :func:`viewer_can_spawn` allows it.
+    """
+    import rerun as rr
+
+    rid = recording_id or str(uuid.uuid4())
+    status = {"recording_id": rid, "spawned": False, "message": ""}
+    with atomic_path(path, suffix=".rrd") as tmp:
+        rec = rr.RecordingStream(APPLICATION_ID, recording_id=rid, send_properties=False)
+        try:
+            if spawn:
+                ok, why = viewer_can_spawn()
+                if ok:
+                    try:
+                        rec.spawn(connect=False, default_blueprint=blueprint)
+                        rec.set_sinks(rr.FileSink(str(tmp)), rr.GrpcSink(), default_blueprint=blueprint)
+                        status["spawned"] = True
+                    except Exception as exc:  # the viewer is a convenience: never fail the run for it
+                        status["message"] = f"could not start the Rerun viewer ({exc})"
+                else:
+                    status["message"] = f"not starting a Rerun viewer: {why}"
+            if not status["spawned"]:
+                rec.save(str(tmp), default_blueprint=blueprint)
+            yield rec, status
+        finally:
+            rec.disconnect()
+
+
+# ------------------------------------------------------------- logging
+def _time_column(t: np.ndarray):
+    import rerun as rr
+
+    ns = np.round(np.asarray(t, dtype=float) * 1e9).astype(np.int64).astype("timedelta64[ns]")
+    return rr.TimeColumn("time", duration=ns)
+
+
+def log_series(rec, entity: str, t: np.ndarray, values: np.ndarray, *, name: str,
+               color: Sequence[int] = PALETTE[0], width: float = 1.5) -> None:
+    """Log one scalar series on the ``time`` timeline in one columnar call.
+
+    Parameters
+    ----------
+    rec : rerun.RecordingStream
+    entity : str
+        Entity path.
+    t : ndarray, shape (n,)
+        Times [s] (stored to the nearest ns).
+    values : ndarray, shape (n,)
+        Values (float64, stored exactly).
+    name : str
+        Series name shown in the legend (with its unit).
+    """
+    import rerun as rr
+
+    values = np.asarray(values, dtype=float)
+    rec.log(entity, rr.SeriesLines(names=name, colors=list(color), widths=width), static=True, strict=True)
+    rec.send_columns(entity, indexes=[_time_column(t)], columns=rr.Scalars.columns(scalars=values), strict=True)
+
+
+def _strip(x: np.ndarray, y: float, w: np.ndarray) -> np.ndarray:
+    pts = np.empty((len(x), 3))
+    pts[:, 0] = x
+    pts[:, 1] = y
+    pts[:, 2] = w
+    return pts
+
+
+def _span(system: LinearSystem) -> float:
+    x = node_positions(system)
+    return float(x[-1] - x[0]) if len(x) > 1 else 1.0
+
+
+def log_modes(rec, system: LinearSystem, modal, poles=None, *, origin: str = "/modes") -> list[str]:
+    """Log every mode shape as its own static line strip ``<origin>/mode_<j>``.
+
+    Each shape is scaled to a peak of 20 % of the structure's span and drawn
+    beside the others (offset in y), with its undeformed line
+    (``<origin>/undeformed_<j>``) and a label giving omega_j [rad/s] and, when
+    ``poles`` is given, zeta_j and omega_i,j*.
+
+    Returns
+    -------
+    list of str
+        The entity paths logged.
+    """
+    import rerun as rr
+
+    span = _span(system)
+    x, w = smooth_deflection(system, np.asarray(modal.shapes).T)
+    paths = []
+    for j in range(w.shape[0]):
+        peak = np.max(np.abs(w[j])) or 1.0
+        y = -0.35 * span * j
+        label = f"mode {j + 1}: ωn = {modal.omega[j]:.5g} rad/s ({modal.omega[j] / (2 * np.pi):.5g} Hz)"
+        if poles is not None and j < poles.n_modes and j >= modal.n_rigid:
+            k = j - modal.n_rigid
+            if k < poles.n_modes:
+                label += f", ζ = {poles.zeta[k]:.4g}, ωi* = {poles.omega_i[k]:.4g} rad/s"
+        color = PALETTE[j % len(PALETTE)]
+        ent = f"{origin}/mode_{j + 1}"
+        rec.log(ent, rr.LineStrips3D([_strip(x, y, 0.2 * span * w[j] / peak)], colors=[color], radii=0.004 * span,
+                                     labels=[label], show_labels=True), static=True, strict=True)
+        rec.log(f"{origin}/undeformed_{j + 1}", rr.LineStrips3D([_strip(x, y, np.zeros_like(x))], colors=[GREY],
+                                                               radii=0.0015 * span), static=True, strict=True)
+        paths += [ent, f"{origin}/undeformed_{j + 1}"]
+    return paths
+
+
+def _frames(trace: Trace, max_frames: int, frame_dt: float | None) -> np.ndarray:
+    n = len(trace.t)
+    dt = float(np.median(np.diff(trace.t)))
+    if frame_dt is not None and frame_dt > 0:
+        stride = max(1, int(round(frame_dt / dt)))
+    else:
+        stride = max(1, math.ceil(n / max_frames))
+    return np.arange(0, n, stride)[:max_frames]
+
+
+def deflection_scale(system: LinearSystem, traces: Sequence[Trace], fraction: float = 0.15) -> float | None:
+    """Scale that draws the largest deflection of any trace at ``fraction`` of the span.
+
+    Returns None when no trace holds DOF displacements (or all are zero).
+    """
+    peaks = [np.max(np.abs(tr.u)) for tr in traces if tr.u is not None and tr.u.size]
+    peak = max(peaks, default=0.0)
+    if not peak > 0:
+        return None
+    return fraction * _span(system) / peak
+
+
+def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale: float,
+                   max_frames: int = 3000, frame_dt: float | None = None, origin: str = "/beam") -> tuple[list[str], int]:
+    """Log the structure of one trace, at rest and deflected (animated), beside the others.
+
+    The deflected shape ``scale * w(x, t)`` [m] is one line strip per frame on
+    the ``time`` and ``frame`` timelines, sent in one columnar call.
+
+    Parameters
+    ----------
+    index : int
+        Position of the trace (offsets it in y, picks its colour).
+    scale : float
+        Deflection magnification (dimensionless).
+    max_frames : int
+        Most frames written.
+    frame_dt : float, optional
+        Time between frames [s] (rounded to a multiple of the time step);
+        default: frames spread evenly over the record.
+
+    Returns
+    -------
+    (list of str, int)
+        Entity paths logged and number of frames.
+    """
+    import rerun as rr
+
+    span = _span(system)
+    y = 0.3 * span * index
+    color = PALETTE[index % len(PALETTE)]
+    key = trace.key
+    xs = node_positions(system)
+    paths = []
+    ent_rest = f"{origin}/undeformed/{key}"
+    rec.log(ent_rest, rr.LineStrips3D([_strip(xs, y, np.zeros_like(xs))], colors=[GREY], radii=0.002 * span,
+                                      labels=[f"at rest ({trace.label})"]), static=True, strict=True)
+    paths.append(ent_rest)
+    marks, labels, mcolors = [], [], []
+    if trace.load_at is not None:
+        marks.append((trace.load_at, y, 0.0))
+        labels.append(f"load ({trace.load_unit})")
+        mcolors.append((230, 80, 40))
+    if trace.output_at is not None:
+        marks.append((trace.output_at, y, 0.0))
+        labels.append(f"output x: {trace.output}")
+        mcolors.append((30, 144, 255))
+    if marks:
+        ent_m = f"{origin}/markers/{key}"
+        rec.log(ent_m, rr.Points3D(marks, colors=mcolors, labels=labels, radii=0.01 * span, show_labels=True),
+                static=True, strict=True)
+        paths.append(ent_m)
+    if trace.u is None:
+        return paths, 0
+    keep = _frames(trace, max_frames, frame_dt)
+    n_el = system.mesh.n_elements if system.mesh is not None else 1
+    xq, w = smooth_deflection(system, trace.u[keep], per_element=max(1, math.ceil(80 / n_el)))
+    strips = np.empty((len(keep), len(xq), 3))
+    strips[:, :, 0] = xq
+    strips[:, :, 1] = y
+    strips[:, :, 2] = scale * w
+    ent = f"{origin}/deflection/{key}"
+    rec.log(ent, rr.LineStrips3D.from_fields(colors=[color], radii=0.004 * span,
+                                             labels=[f"{trace.label}, deflection ×{scale:.3g}"], show_labels=True),
+            static=True, strict=True)
+    rec.send_columns(ent, indexes=[_time_column(trace.t[keep]), rr.TimeColumn("frame", sequence=np.arange(len(keep)))],
+                     columns=rr.LineStrips3D.columns(strips=strips), strict=True)
+    paths.append(ent)
+    return paths, len(keep)
+
+
+def log_frf(rec, curve: FrfCurve, *, index: int = 0) -> list[str]:
+    """Log |H(omega)| of one curve: normalised and raw on the ``omega_mrad_s`` timeline, and as a bar chart.
+
+    Returns
+    -------
+    list of str
+        The entity paths logged.
+    """
+    import rerun as rr
+
+    color = list(PALETTE[index % len(PALETTE)])
+    seq = np.round(curve.omega * 1000.0).astype(np.int64)
+    if np.any(np.diff(seq) <= 0):
+        raise AnalysisError("FRF frequencies must be at least 1 mrad/s apart to be logged")
+    peak = float(np.max(curve.magnitude)) or 1.0
+    norm = curve.magnitude / peak
+    paths = []
+    for kind, values, unit in (("normalised", norm, "|H|/max|H|"), ("magnitude", curve.magnitude, "|H|")):
+        ent = f"/frf/{kind}/{curve.key}"
+        rec.log(ent, rr.SeriesLines(names=f"{unit}, {curve.label}", colors=color, widths=1.5), static=True, strict=True)
+        rec.send_columns(ent, indexes=[rr.TimeColumn("omega_mrad_s", sequence=seq)],
+                         columns=rr.Scalars.columns(scalars=values), strict=True)
+        paths.append(ent)
+    ent = f"/frf_bars/{curve.key}"
+    rec.log(ent, rr.BarChart(norm, abscissa=curve.omega, color=color), static=True, strict=True)
+    paths.append(ent)
+    return paths
+
+
+def log_text(rec, entity: str, markdown: str) -> str:
+    """Log a static Markdown panel; return its entity path."""
+    import rerun as rr
+
+    rec.log(entity, rr.TextDocument(markdown, media_type=rr.MediaType.MARKDOWN), static=True, strict=True)
+    return entity
+
+
+# ------------------------------------------------------------ layout
+def default_blueprint(keys: Sequence[str] = (), *, modes: bool = True, beam: bool = True, frf: bool = True):
+    """The layout stored in a febeam recording.
+
+    Left: the animated structure and the mode shapes (3-D).  Middle: x(t),
+    z(t), F(t), f(t) (time series).  Right: the FRF of each decay exponent
+    (bar charts, and line plots on the ``omega_mrad_s`` timeline), the model
+    summary and the Q_eff table.  The ``time`` timeline is active on opening.
+
+    Parameters
+    ----------
+    keys : sequence of str
+        Trace keys (:func:`omega_i_key`), one FRF tab each.
+    """
+    import rerun.blueprint as rrb
+
+    left = []
+    if beam:
+        left.append(rrb.Spatial3DView(name="Beam: deflection (scaled) and at rest", origin="/beam"))
+    if modes:
+        left.append(rrb.Spatial3DView(name="Mode shapes", origin="/modes"))
+    middle = [
+        rrb.TimeSeriesView(name="Response x(t) [m]", origin="/response/x", plot_legend=rrb.PlotLegend(visible=True)),
+        rrb.TimeSeriesView(name="Target response z(t) = e^(ωi t) x(t) [m]", origin="/response/z",
+                           plot_legend=rrb.PlotLegend(visible=True)),
+        rrb.TimeSeriesView(name="Applied load F(t)", origin="/excitation/F", plot_legend=rrb.PlotLegend(visible=True)),
+        rrb.TimeSeriesView(name="Target excitation f(t) = e^(ωi t) F(t)", origin="/excitation/f",
+                           plot_legend=rrb.PlotLegend(visible=True)),
+    ]
+    right = []
+    if frf:
+        tabs = [rrb.BarChartView(name=f"|H|/max, {k}", origin=f"/frf_bars/{k}") for k in keys]
+        tabs.append(rrb.TimeSeriesView(name="|H(ω)|/max (select timeline omega_mrad_s)", origin="/frf/normalised",
+                                       plot_legend=rrb.PlotLegend(visible=True)))
+        right.append(rrb.Tabs(*tabs, name="FRF"))
+    right.append(rrb.TextDocumentView(name="Model", origin="/info/model"))
+    right.append(rrb.TextDocumentView(name="Q_eff", origin="/info/qeff"))
+    columns = []
+    shares = []
+    if left:
+        columns.append(rrb.Vertical(*left))
+        shares.append(3)
+    columns += [rrb.Vertical(*middle), rrb.Vertical(*right)]
+    shares += [3, 2]
+    return rrb.Blueprint(rrb.Horizontal(*columns, column_shares=shares), rrb.TimePanel(timeline="time"),
+                         collapse_panels=False)
+
+
+# ------------------------------------------------------------ whole files
+def _decimate(n: int, max_samples: int | None) -> np.ndarray:
+    if max_samples is None or n <= max_samples:
+        return np.arange(n)
+    return np.arange(0, n, math.ceil(n / max_samples))
+
+
+def write_recording(
+    path: str | os.PathLike,
+    *,
+    system: LinearSystem | None = None,
+    modal=None,
+    poles=None,
+    traces: Sequence[Trace] = (),
+    frfs: Sequence[FrfCurve] = (),
+    summary: str = "",
+    qeff_table: str = "",
+    recording_id: str | None = None,
+    spawn: bool = False,
+    max_frames: int = 3000,
+    frame_dt: float | None = None,
+    max_samples: int | None = None,
+) -> RecordingInfo:
+    """Write a complete recording of a model, its modes and its simulations.
+
+    Parameters
+    ----------
+    path : str or path-like
+        Output .rrd file (written atomically).
+    system : LinearSystem, optional
+        The structure (needed for modes and the animated deflection).
+    modal : ModalResult, optional
+        Modes to draw (:func:`febeam.modes`).
+    poles : PoleResult, optional
+        Complex poles, for the mode labels.
+    traces : sequence of Trace
+        Simulations, one per decay exponent.
+    frfs : sequence of FrfCurve
+        Amplitude-frequency curves, one per decay exponent.
+    summary, qeff_table : str
+        Markdown for the ``/info/model`` and ``/info/qeff`` panels.
+    recording_id : str, optional
+        Default: a fresh UUID.
+    spawn : bool
+        Also open a viewer when one can start (never blocks when not).
+    max_frames : int
+        Most animation frames per trace.
+    frame_dt : float, optional
+        Time between animation frames [s]; default: spread over the record.
+    max_samples : int, optional
+        Most samples per time series (evenly strided); default: all.
+
+    Returns
+    -------
+    RecordingInfo
+    """
+    if len({tr.key for tr in traces}) != len(traces):
+        raise AnalysisError("traces must have distinct decay exponents")
+    if any(tr.u is not None for tr in traces) and system is None:
+        raise AnalysisError("system is needed to draw the deflection of traces that hold u")
+    if modal is not None and system is None:
+        raise AnalysisError("system is needed to draw the mode shapes")
+    keys = [c.key for c in frfs]
+    blueprint = default_blueprint(keys, modes=modal is not None, beam=system is not None and bool(traces),
+                                  frf=bool(frfs))
+    entities: list[str] = []
+    scale = deflection_scale(system, traces) if system is not None else None
+    n_frames = 0
+    with open_recording(path, blueprint=blueprint, recording_id=recording_id, spawn=spawn) as (rec, status):
+        import rerun as rr
+
+        entities.append(log_text(rec, "/info/model", summary or "(no model summary)"))
+        entities.append(log_text(rec, "/info/qeff", qeff_table or "(no Q_eff computed)"))
+        if modal is not None:
+            entities += log_modes(rec, system, modal, poles)
+        if scale is not None:
+            rec.log("/beam/deflection", rr.AnyValues(deflection_scale=scale), static=True, strict=True)
+        for i, tr in enumerate(traces):
+            color = PALETTE[i % len(PALETTE)]
+            keep = _decimate(len(tr.t), max_samples)
+            t = tr.t[keep]
+            for ent, values, name in (
+                (f"/response/x/{tr.key}", tr.x, f"x [m] ({tr.output}), {tr.label}"),
+                (f"/response/z/{tr.key}", tr.z, f"z [m] ({tr.output}), {tr.label}"),
+                (f"/excitation/F/{tr.key}", tr.F, f"F [{tr.load_unit}], {tr.label}"),
+                (f"/excitation/f/{tr.key}", tr.f, f"f [{tr.load_unit}], {tr.label}"),
+            ):
+                log_series(rec, ent, t, values[keep], name=name, color=color)
+                entities.append(ent)
+            if system is not None:
+                paths, n = log_deflection(rec, system, tr, index=i, scale=scale or 1.0,
+                                          max_frames=max_frames, frame_dt=frame_dt)
+                entities += paths
+                n_frames = max(n_frames, n)
+        for i, curve in enumerate(frfs):
+            entities += log_frf(rec, curve, index=i)
+    return RecordingInfo(path=Path(path), recording_id=status["recording_id"], deflection_scale=scale,
+                         n_frames=n_frames, spawned=status["spawned"], message=status["message"],
+                         entities=tuple(entities))
+
+
+def modes_summary(system: LinearSystem, modal, poles=None) -> str:
+    """Markdown table of the modes (and poles) of a system."""
+    lines = [f"### {system.name}", "", f"{system.n_dof} DOFs", "",
+             "| mode | ωn [rad/s] | f [Hz] | ζ | ωr* [rad/s] | ωi* [rad/s] |", "|---|---|---|---|---|---|"]
+    for j in range(modal.n_modes):
+        k = j - modal.n_rigid
+        if poles is not None and 0 <= k < poles.n_modes:
+            extra = f"{poles.zeta[k]:.4g} | {poles.omega_r[k]:.6g} | {poles.omega_i[k]:.4g}"
+        else:
+            extra = "– | – | –"
+        lines.append(f"| {j + 1} | {modal.omega[j]:.6g} | {modal.omega[j] / (2 * np.pi):.5g} | {extra} |")
+    return "\n".join(lines)
+
+
+def record_modes(system: LinearSystem, modal, path: str | os.PathLike, *, poles=None, spawn: bool = False,
+                 recording_id: str | None = None) -> RecordingInfo:
+    """Write a recording of the mode shapes of ``system`` alone.
+
+    Parameters
+    ----------
+    system : LinearSystem
+    modal : ModalResult
+    path : str or path-like
+        Output .rrd file.
+    poles : PoleResult, optional
+        For ζ and ωi* in the labels and summary.
+    """
+    return write_recording(path, system=system, modal=modal, poles=poles,
+                           summary=modes_summary(system, modal, poles), spawn=spawn, recording_id=recording_id)

@@ -1,0 +1,143 @@
+"""Read a febeam .rrd recording back into numpy (for tests and scripts).
+
+Uses only ``rerun.chunk.RrdReader`` and pyarrow (no viewer, no DataFusion).
+The file must be finalised (the writer disconnected), which
+:func:`febeam.viz.rerun_log.open_recording` guarantees.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+
+def _reader(path: str | os.PathLike):
+    from rerun.chunk import RrdReader
+
+    return RrdReader(str(path))
+
+
+def entity_paths(path: str | os.PathLike) -> list[str]:
+    """Every entity path in the recording, e.g. ``['/beam/undeformed', ...]``."""
+    return list(_reader(path).store().schema().entity_paths())
+
+
+def timelines(path: str | os.PathLike) -> list[str]:
+    """Names of the timelines (index columns) of the recording."""
+    return [str(ix).removeprefix("Index(timeline:").removesuffix(")") for ix in _reader(path).store().schema().index_columns()]
+
+
+def n_blueprints(path: str | os.PathLike) -> int:
+    """Number of blueprints stored in the file (a febeam recording holds one)."""
+    return len(_reader(path).blueprints())
+
+
+def component_table(path: str | os.PathLike, entity: str, component: str, *,
+                    timeline: str | None = None, static: bool = False):
+    """Rows of one component of one entity, as a pyarrow Table.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The .rrd file.
+    entity : str
+        Exact entity path, e.g. ``"/response/x/omega_i_0"``.
+    component : str
+        Component column, e.g. ``"Scalars:scalars"``.
+    timeline : str, optional
+        Sort the rows by this timeline and keep its column.
+    static : bool
+        Read the static rows instead of the temporal ones.
+
+    Returns
+    -------
+    pyarrow.Table
+        Columns ``component`` (and ``timeline``); every cell is a list (a batch).
+    """
+    import pyarrow as pa
+
+    chunks = (_reader(path).stream()
+              .filter(content=entity, is_static=static, components=component)
+              .to_chunks())
+    cols = [component] if timeline is None else [timeline, component]
+    tables = []
+    for c in chunks:
+        if c.entity_path != entity:
+            continue
+        tbl = pa.Table.from_batches([c.to_record_batch()])
+        if all(col in tbl.column_names for col in cols):
+            tables.append(tbl.select(cols))
+    if not tables:
+        raise KeyError(f"no {'static' if static else 'temporal'} {component!r} rows for entity {entity!r} in {path}")
+    out = pa.concat_tables(tables)
+    return out.sort_by(timeline) if timeline is not None else out
+
+
+def _index_values(column) -> np.ndarray:
+    import pyarrow as pa
+
+    col = column.combine_chunks()
+    if pa.types.is_duration(col.type):
+        return col.cast(pa.int64()).to_numpy() * 1e-9
+    return col.to_numpy()
+
+
+def scalars(path: str | os.PathLike, entity: str, timeline: str = "time") -> tuple[np.ndarray, np.ndarray]:
+    """A scalar series: (index, values).
+
+    Returns
+    -------
+    index : ndarray, shape (n,)
+        Times [s] for a duration timeline such as ``time``; integers for a sequence.
+    values : ndarray, shape (n,) or (n, k)
+        The logged values (float64, exact); k > 1 when rows hold several scalars.
+    """
+    tbl = component_table(path, entity, "Scalars:scalars", timeline=timeline)
+    cells = tbl["Scalars:scalars"].combine_chunks()
+    lengths = cells.value_lengths().to_numpy()
+    values = cells.flatten().to_numpy()
+    if len(lengths) and np.all(lengths == lengths[0]) and lengths[0] > 1:
+        values = values.reshape(len(lengths), int(lengths[0]))
+    return _index_values(tbl[timeline]), values
+
+
+def line_strips(path: str | os.PathLike, entity: str, timeline: str | None = "frame") -> tuple[np.ndarray | None, np.ndarray]:
+    """Line strips of an entity: (index, points) with one strip per row.
+
+    Parameters
+    ----------
+    timeline : str or None
+        Timeline of an animated entity; ``None`` reads the static rows.
+
+    Returns
+    -------
+    index : ndarray, shape (n_rows,) or None
+        Timeline values (None for static rows).
+    points : ndarray, shape (n_rows, n_points, 3)
+        Coordinates (float32 in the file) of the first strip of each row.
+    """
+    static = timeline is None
+    tbl = component_table(path, entity, "LineStrips3D:strips", timeline=timeline, static=static)
+    rows = tbl["LineStrips3D:strips"].to_pylist()
+    pts = np.array([row[0] for row in rows], dtype=float)
+    return (None if static else _index_values(tbl[timeline])), pts
+
+
+def static_text(path: str | os.PathLike, entity: str) -> str:
+    """The text of a static ``TextDocument``."""
+    tbl = component_table(path, entity, "TextDocument:text", static=True)
+    return tbl["TextDocument:text"].to_pylist()[-1][0]
+
+
+def static_values(path: str | os.PathLike, entity: str, component: str) -> list:
+    """The last static value of an arbitrary component (e.g. ``"deflection_scale"``), as a list."""
+    tbl = component_table(path, entity, component, static=True)
+    return tbl[component].to_pylist()[-1]
+
+
+def bar_chart(path: str | os.PathLike, entity: str) -> tuple[np.ndarray, np.ndarray]:
+    """A static ``BarChart``: (abscissa, values)."""
+    vals = component_table(path, entity, "BarChart:values", static=True)["BarChart:values"].to_pylist()[-1][0]
+    absc = component_table(path, entity, "BarChart:abscissa", static=True)["BarChart:abscissa"].to_pylist()[-1][0]
+    return np.asarray(absc["buffer"], dtype=float), np.asarray(vals["buffer"], dtype=float)

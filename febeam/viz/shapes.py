@@ -1,0 +1,155 @@
+"""Deflected shapes of a system, from vectors over its DOFs.
+
+A beam system stores only its unconstrained DOFs; a picture needs the
+transverse deflection at every node (0 where a support holds it) and, for a
+smooth curve, between nodes.  A system without a mesh (a lumped chain) is
+drawn as its masses placed at x = 1, 2, ... [m], each displaced by its DOF.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..beam.elements import shape_functions
+from ..errors import AnalysisError
+from ..system import LinearSystem
+
+
+def _check_vectors(system: LinearSystem, u: np.ndarray, name: str) -> np.ndarray:
+    u = np.asarray(u)
+    if u.shape[-1] != system.n_dof:
+        raise AnalysisError(f"{name} must have {system.n_dof} entries on its last axis "
+                            f"(the DOFs of {system.name!r}), got shape {u.shape}")
+    return u
+
+
+def node_positions(system: LinearSystem) -> np.ndarray:
+    """Positions along the structure of the points :func:`nodal_deflection` returns [m].
+
+    Returns
+    -------
+    ndarray, shape (n_points,)
+        The beam's node positions, or ``1, 2, ..., n_dof`` for a system without a mesh.
+    """
+    if system.mesh is not None:
+        return np.asarray(system.mesh.node_x, dtype=float)
+    return np.arange(1.0, system.n_dof + 1.0)
+
+
+def nodal_deflection(system: LinearSystem, u: np.ndarray) -> np.ndarray:
+    """Transverse deflection at every node (supported DOFs as 0).
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system the vectors belong to.
+    u : array_like, shape (..., n_dof)
+        DOF vectors [m, rad]; real or complex. Leading axes (time, modes) are kept.
+
+    Returns
+    -------
+    ndarray, shape (..., n_points)
+        Deflection w at the points of :func:`node_positions` [m]; for a
+        system without a mesh, ``u`` itself.
+    """
+    u = _check_vectors(system, u, "u")
+    if system.mesh is None:
+        return np.array(u)
+    idx = system.mesh.dof_map[:, 0]
+    out = np.zeros(u.shape[:-1] + (len(idx),), dtype=u.dtype)
+    held = idx >= 0
+    out[..., held] = u[..., idx[held]]
+    return out
+
+
+def nodal_rotation(system: LinearSystem, u: np.ndarray) -> np.ndarray:
+    """Rotation theta at every node of a beam (supported DOFs as 0) [rad], shape (..., n_nodes)."""
+    u = _check_vectors(system, u, "u")
+    if system.mesh is None:
+        raise AnalysisError(f"system {system.name!r} has no beam mesh, so it has no rotations")
+    idx = system.mesh.dof_map[:, 1]
+    out = np.zeros(u.shape[:-1] + (len(idx),), dtype=u.dtype)
+    held = idx >= 0
+    out[..., held] = u[..., idx[held]]
+    return out
+
+
+def smooth_deflection(system: LinearSystem, u: np.ndarray, per_element: int = 8) -> tuple[np.ndarray, np.ndarray]:
+    """Deflection along a beam from its Hermite shape functions.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        A beam system (``system.mesh`` set); other systems return the nodal values.
+    u : array_like, shape (..., n_dof)
+        DOF vectors [m, rad].
+    per_element : int
+        Number of intervals drawn per element (>= 1).
+
+    Returns
+    -------
+    x : ndarray, shape (n_points,)
+        Positions [m]: ``n_elements * per_element + 1`` points.
+    w : ndarray, shape (..., n_points)
+        Deflection [m].
+
+    Notes
+    -----
+    In element e of length :math:`h_e`, with local coordinate
+    :math:`\\xi \\in [0, 1]`, :math:`w(\\xi) = N(\\xi) \\cdot (w_1, \\theta_1, w_2, \\theta_2)`
+    with the cubic Hermite functions of :func:`febeam.beam.elements.shape_functions`;
+    the curve is exact for the element's own cubic field.
+    """
+    u = _check_vectors(system, u, "u")
+    if system.mesh is None:
+        return node_positions(system), nodal_deflection(system, u)
+    if isinstance(per_element, bool) or not isinstance(per_element, (int, np.integer)) or per_element < 1:
+        raise AnalysisError(f"per_element must be an integer >= 1, got {per_element!r}")
+    mesh = system.mesh
+    w = nodal_deflection(system, u)
+    th = nodal_rotation(system, u)
+    xi = np.linspace(0.0, 1.0, per_element + 1)[:-1]
+    n_el = mesh.n_elements
+    h = mesh.h
+    xs, ws = [], []
+    for e in range(n_el):
+        N = shape_functions(xi, h[e])  # (p, 4)
+        dofs = np.stack([w[..., e], th[..., e], w[..., e + 1], th[..., e + 1]], axis=-1)  # (..., 4)
+        ws.append(dofs @ N.T)
+        xs.append(mesh.node_x[e] + xi * h[e])
+    xs.append(mesh.node_x[-1:])
+    ws.append(w[..., -1:])
+    return np.concatenate(xs), np.concatenate(ws, axis=-1)
+
+
+def point_deflection_matrix(system: LinearSystem, x: float) -> np.ndarray:
+    """Row vector c with ``w(x) = c @ u`` for a point x along a beam.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        A beam system.
+    x : float
+        Position [m], 0 <= x <= length.
+
+    Returns
+    -------
+    ndarray, shape (n_dof,)
+        Hermite interpolation weights on the system's DOFs.
+    """
+    if system.mesh is None:
+        raise AnalysisError(f"system {system.name!r} has no beam mesh; name a DOF instead of a position")
+    mesh = system.mesh
+    L = mesh.length
+    if not (np.isfinite(x) and -1e-12 * L <= x - mesh.node_x[0] <= L * (1 + 1e-12)):
+        raise AnalysisError(f"x must lie on the beam, 0 <= x <= {L} m, got {x!r}")
+    e = int(np.clip(np.searchsorted(mesh.node_x, x, side="right") - 1, 0, mesh.n_elements - 1))
+    h = mesh.h[e]
+    xi = float(np.clip((x - mesh.node_x[e]) / h, 0.0, 1.0))
+    N = shape_functions(np.array([xi]), h)[0]
+    c = np.zeros(system.n_dof)
+    full = [mesh.dof_map[e, 0], mesh.dof_map[e, 1], mesh.dof_map[e + 1, 0], mesh.dof_map[e + 1, 1]]
+    for a, k in enumerate(full):
+        if k >= 0:
+            c[k] += N[a]
+    return c
