@@ -169,6 +169,8 @@ def with_modal_damping(system: LinearSystem, zeta: Sequence[float]) -> LinearSys
 
     Parameters
     ----------
+    system : LinearSystem
+        The system; its own damping is replaced.
     zeta : sequence of float
         Damping ratios of elastic modes 1, 2, ...; modes beyond the list take the last value.
     """

@@ -12,12 +12,14 @@ HELP = "natural frequencies [rad/s, Hz], damping ratios, complex poles and effec
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     add_model_arg(parser)
     parser.add_argument("--n", type=positive_int, default=6, help="number of modes (default 6)")
     add_json_arg(parser)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Print the table (or JSON) for ``args.model``; return the exit code."""
     model = load(args)
     system = model.system
     n = min(args.n, system.n_dof)

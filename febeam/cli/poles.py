@@ -12,6 +12,7 @@ HELP = "complex poles of a model: damped frequency omega_r* and optimal decay ex
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     add_model_arg(parser)
     parser.add_argument("--n", type=positive_int, default=6, help="number of modes (default 6)")
     parser.add_argument("--method", choices=("auto", "proportional", "state-space"), default="auto",
@@ -21,6 +22,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Print the table (or JSON) for ``args.model``; return the exit code."""
     model = load(args)
     system = model.system
     n = min(args.n, system.n_dof)
