@@ -1,0 +1,378 @@
+"""Matplotlib figures: the paper's plots and pictures of a model.
+
+Every ``*_plot`` function draws one result on an optional Axes and returns
+the Figure (a new one, made without pyplot's global state, when ``ax`` is
+None).  Axes carry units; legends say what each curve is.
+
+* :func:`frf_plot` -- normalised amplitude-frequency curves for several
+  omega_i (Fig. 3-1a, 2-4a, 4-4, 4-6 of the paper);
+* :func:`qeff_omega_i_plot` -- Q_eff against omega_i (Fig. 3-1b);
+* :func:`qeff_record_length_plot` -- Q_eff at omega_i* against record length (Fig. 2-7);
+* :func:`envelope_plot` -- displacement, its Hilbert envelope and the
+  X_max / t_max marks (Fig. 3-3, eq. 2-18);
+* :func:`response_plot` -- x, z, F and f of one simulation;
+* :func:`mode_shapes_plot`, :func:`pole_map_plot`, :func:`convergence_plot`.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..atomic import atomic_path
+from ..errors import AnalysisError
+from ..system import LinearSystem
+from .rerun_log import FrfCurve, Trace
+from .shapes import smooth_deflection
+
+
+def _axes(ax=None, figsize=(6.4, 4.2)):
+    if ax is not None:
+        return ax
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig.add_subplot()
+
+
+def save_figure(fig, path: str | os.PathLike, dpi: int = 150) -> Path:
+    """Save ``fig`` atomically (temporary name, then rename); the suffix picks the format."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip(".") or "png")
+    return path
+
+
+def _1d(name: str, v, n: int | None = None) -> np.ndarray:
+    v = np.asarray(v, dtype=float)
+    if v.ndim != 1 or (n is not None and len(v) != n):
+        want = f"({n},)" if n is not None else "1-D"
+        raise AnalysisError(f"{name} must have shape {want}, got {v.shape}")
+    return v
+
+
+# --------------------------------------------------------- the paper's figures
+def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, omega_r: float | None = None):
+    """Amplitude-frequency curves |H(omega)| for several decay exponents.
+
+    Parameters
+    ----------
+    curves : sequence of FrfCurve
+        One curve per omega_i (frequencies [rad/s], |H| [m/N]).
+    ax : matplotlib Axes, optional
+    normalise : bool
+        Divide each curve by its peak (as the paper's figures do).
+    omega_r : float, optional
+        Damped frequency of the target mode [rad/s], marked by a dotted line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ax = _axes(ax)
+    for c in curves:
+        y = c.magnitude / (np.max(c.magnitude) or 1.0) if normalise else c.magnitude
+        ax.plot(c.omega, y, lw=1.4, label=c.label)
+    if omega_r is not None:
+        ax.axvline(omega_r, color="0.4", ls=":", lw=1, label=f"ωr* = {omega_r:.5g} rad/s")
+    if normalise:
+        ax.axhline(1 / np.sqrt(2), color="0.6", ls="--", lw=0.8, label="1/√2 (half-power width)")
+        ax.set_ylabel("normalised amplitude |H(ω)| / max |H|  [–]")
+        ax.set_ylim(0, 1.05)
+    else:
+        ax.set_ylabel("amplitude |H(ω)| = |Z(ω)/F(ω)|  [m/N]")
+        ax.set_yscale("log")
+    ax.set_xlabel("frequency ω  [rad/s]")
+    ax.set_title("Amplitude–frequency response of z(t)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return ax.figure
+
+
+def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = None, label: str = "Q_eff"):
+    """Q_eff against the decay exponent (Fig. 3-1b).
+
+    Parameters
+    ----------
+    omega_i : array_like, shape (n,)
+        Decay exponents [rad/s].
+    q_eff : array_like, shape (n,)
+        Effective quality factors [–].
+    omega_i_star : float, optional
+        Optimal decay exponent zeta * omega_n [rad/s], marked.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    w = _1d("omega_i", omega_i)
+    q = _1d("q_eff", q_eff, len(w))
+    ax = _axes(ax)
+    ax.plot(w, q, "o-", ms=3.5, lw=1.2, label=label)
+    if omega_i_star is not None:
+        ax.axvline(omega_i_star, color="C3", ls="--", lw=1, label=f"ωi* = ζωn = {omega_i_star:.4g} rad/s")
+    ax.set_xlabel("decay exponent ωi  [rad/s]")
+    ax.set_ylabel("effective quality factor Q_eff  [–]")
+    ax.set_title("Q_eff against decay exponent")
+    if np.all(q > 0) and q.max() / q.min() > 30:
+        ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return ax.figure
+
+
+def qeff_record_length_plot(record_length, q_eff, ax=None, *, omega_i: float | None = None):
+    """Q_eff at the optimal decay exponent against the record length T (Fig. 2-7).
+
+    Parameters
+    ----------
+    record_length : array_like, shape (n,)
+        Record lengths T [s].
+    q_eff : array_like, shape (n,)
+        Q_eff [–] of each record.
+    omega_i : float, optional
+        The decay exponent used [rad/s], for the legend.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    At omega_i = omega_i* the curve of z is that of an undamped system, so its
+    width is set by the record, Δω ≈ c / T, and Q_eff grows in proportion to T;
+    a least-squares line through the origin is drawn for comparison.
+    """
+    T = _1d("record_length", record_length)
+    q = _1d("q_eff", q_eff, len(T))
+    ax = _axes(ax)
+    lab = "Q_eff" + ("" if omega_i is None else f" at ωi = {omega_i:.4g} rad/s")
+    ax.plot(T, q, "o-", ms=4, lw=1.2, label=lab)
+    slope = float(T @ q / (T @ T))
+    ax.plot(T, slope * T, "--", color="0.5", lw=1, label=f"proportional fit, {slope:.4g} per s")
+    ax.set_xlabel("record length T  [s]")
+    ax.set_ylabel("effective quality factor Q_eff  [–]")
+    ax.set_title("Q_eff at the optimal decay exponent grows with T")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return ax.figure
+
+
+def hilbert_envelope(x) -> np.ndarray:
+    """|analytic signal| of ``x``: its Hilbert envelope (same shape, same unit)."""
+    from scipy.signal import hilbert
+
+    return np.abs(hilbert(np.asarray(x, dtype=float)))
+
+
+def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_theory: float | None = None,
+                  t_max_shown: float | None = None, unit_scale: float = 1e3, unit: str = "mm"):
+    """Displacement, its Hilbert envelope and the X_max / t_max marks (Fig. 3-3).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Times [s].
+    x : array_like, shape (n,)
+        Displacement [m].
+    x_max_theory, t_max_theory : float, optional
+        Predicted peak amplitude [m] and time [s], e.g. eq. 2-18,
+        X_max = F0 / (2 e m omega_r* omega_i*), t_max = 1 / omega_i*.
+    t_max_shown : float, optional
+        Plot only t <= this [s].
+    unit_scale, unit : float, str
+        Display unit of x (default mm).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    The envelope is the modulus of the analytic signal ``x + i H[x]``; its
+    maximum gives the measured X_max and t_max.  The ends of a finite record
+    distort the envelope over about one period.
+    """
+    t = _1d("t", t)
+    x = _1d("x", x, len(t))
+    env = hilbert_envelope(x)
+    shown = slice(None) if t_max_shown is None else t <= t_max_shown
+    ax = _axes(ax)
+    ax.plot(t[shown], unit_scale * x[shown], lw=0.6, color="C0", label="displacement x(t)")
+    ax.plot(t[shown], unit_scale * env[shown], lw=1.4, color="C1", label="Hilbert envelope |x + iH[x]|")
+    k = int(np.argmax(env))
+    ax.plot(t[k], unit_scale * env[k], "o", color="C3",
+            label=f"simulated X_max = {unit_scale * env[k]:.4g} {unit} at t_max = {t[k]:.4g} s")
+    if x_max_theory is not None and t_max_theory is not None:
+        ax.plot(t_max_theory, unit_scale * x_max_theory, "x", ms=9, mew=2, color="k",
+                label=f"predicted X_max = {unit_scale * x_max_theory:.4g} {unit} at t_max = {t_max_theory:.4g} s")
+        ax.axvline(t_max_theory, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("time t  [s]")
+    ax.set_ylabel(f"displacement x  [{unit}]")
+    ax.set_title("Actual displacement and its envelope")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(alpha=0.3)
+    return ax.figure
+
+
+def response_plot(trace: Trace, fig=None, *, load_label: str = "force"):
+    """The four signals of one simulation: x(t), z(t), F(t), f(t), stacked.
+
+    Parameters
+    ----------
+    trace : Trace
+        One simulation (arrays in SI units).
+    fig : matplotlib Figure, optional
+        Figure to draw in (its axes are added); default a new one.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if fig is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(7.5, 7.0), layout="constrained")
+    axs = fig.subplots(4, 1, sharex=True)
+    u = trace.load_unit
+    rows = (
+        (trace.x, f"x [m]", f"response x(t) at {trace.output}"),
+        (trace.z, f"z [m]", "target response z(t) = e^(ωi t) x(t)"),
+        (trace.F, f"F [{u}]", f"applied {load_label} F(t) = e^(−ωi t) f(t)"),
+        (trace.f, f"f [{u}]", f"target excitation f(t)"),
+    )
+    for ax, (v, ylab, lab) in zip(axs, rows):
+        ax.plot(trace.t, v, lw=0.6, label=lab)
+        ax.set_ylabel(ylab)
+        ax.legend(fontsize=8, loc="upper right")
+        ax.grid(alpha=0.3)
+    axs[-1].set_xlabel("time t  [s]")
+    fig.suptitle(f"Simulation at {trace.label}")
+    return fig
+
+
+# ----------------------------------------------------------- the model
+def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = None):
+    """Mode shapes along the structure, each scaled to a peak of 1.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (beam positions from its mesh; a chain is drawn at x = 1, 2, ... m).
+    modal : ModalResult
+        Its modes.
+    n : int, optional
+        Draw only the first n modes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ax = _axes(ax)
+    k = modal.n_modes if n is None else min(int(n), modal.n_modes)
+    x, w = smooth_deflection(system, np.asarray(modal.shapes)[:, :k].T)
+    marker = "" if system.mesh is not None else "o"
+    for j in range(k):
+        peak = w[j][np.argmax(np.abs(w[j]))] or 1.0
+        ax.plot(x, w[j] / peak, marker=marker, lw=1.4,
+                label=f"mode {j + 1}: ωn = {modal.omega[j]:.5g} rad/s ({modal.omega[j] / (2 * np.pi):.4g} Hz)")
+    ax.axhline(0, color="0.5", lw=0.8)
+    ax.set_xlabel("position along the beam x  [m]" if system.mesh is not None else "mass number (placed at x = 1, 2, … m)")
+    ax.set_ylabel("deflection / peak deflection  [–]")
+    ax.set_title(f"Mode shapes of {system.name}")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return ax.figure
+
+
+def pole_map_plot(poles, ax=None, *, highlight: int | None = None):
+    """Complex poles omega* = omega_r* + i omega_i*: omega_r* against omega_i* per mode.
+
+    Parameters
+    ----------
+    poles : PoleResult
+        Poles of a damped system (:func:`febeam.poles`).
+    highlight : int, optional
+        1-based mode to mark as the target.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    For one mode, omega_r* = omega_n sqrt(1 - zeta^2) and omega_i* = zeta omega_n
+    (eq. 2-8); with Rayleigh damping, omega_i* = alpha/2 + beta omega_n^2/2.
+    """
+    ax = _axes(ax)
+    ax.plot(poles.omega_r, poles.omega_i, "o", color="C0", label="pole of mode j (ωr*, ωi*)")
+    for j, (r, i) in enumerate(zip(poles.omega_r, poles.omega_i)):
+        ax.annotate(f"{j + 1}", (r, i), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    if highlight is not None and 1 <= highlight <= poles.n_modes:
+        k = highlight - 1
+        ax.plot(poles.omega_r[k], poles.omega_i[k], "*", ms=14, color="C3",
+                label=f"target mode {highlight}: ωi* = {poles.omega_i[k]:.4g} rad/s")
+    ax.set_xlabel("real part ωr* (damped frequency)  [rad/s]")
+    ax.set_ylabel("imaginary part ωi* (optimal decay exponent)  [rad/s]")
+    ax.set_title("Complex poles ω* = ωr* + i ωi*")
+    if poles.n_modes > 1 and np.all(poles.omega_r > 0) and poles.omega_r.max() / poles.omega_r.min() > 20:
+        ax.set_xscale("log")
+    if poles.n_modes > 1 and np.all(poles.omega_i > 0) and poles.omega_i.max() / poles.omega_i.min() > 20:
+        ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    return ax.figure
+
+
+def convergence_plot(n_elements, omega, omega_exact, ax=None, *, expected_rate: float | None = 4.0):
+    """FE convergence: relative frequency error against element size, log-log.
+
+    Parameters
+    ----------
+    n_elements : array_like of int, shape (n_meshes,)
+        Mesh sizes.
+    omega : array_like, shape (n_meshes, n_modes)
+        FE natural frequencies [rad/s] on each mesh.
+    omega_exact : array_like, shape (n_modes,)
+        Reference (closed-form) frequencies [rad/s].
+    expected_rate : float, optional
+        Theoretical order to draw as a reference slope (4 for Hermite cubics
+        with consistent mass).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    The fitted slope p of log |ω_FE − ω| / ω against log(1/n) is shown per
+    mode: error ∝ h^p.
+    """
+    n = np.asarray(n_elements, dtype=float)
+    W = np.asarray(omega, dtype=float)
+    W = W[:, None] if W.ndim == 1 else W
+    ref = np.atleast_1d(np.asarray(omega_exact, dtype=float))
+    if n.ndim != 1 or W.shape != (len(n), len(ref)):
+        raise AnalysisError(f"omega must have shape (n_meshes, n_modes) = ({len(n)}, {len(ref)}), got {W.shape}")
+    err = np.abs(W - ref) / ref
+    ax = _axes(ax)
+    for j in range(len(ref)):
+        ok = err[:, j] > 0
+        label = f"mode {j + 1}"
+        if ok.sum() >= 2:
+            p = np.polyfit(np.log(1 / n[ok]), np.log(err[ok, j]), 1)[0]
+            label += f" (slope {p:.2f})"
+        ax.loglog(n[ok], err[ok, j], "o-", ms=4, label=label)
+    if expected_rate is not None and np.any(err > 0):
+        j0 = int(np.argmax(err[0])) if err.ndim == 2 else 0
+        y0 = err[0, j0] if err[0, j0] > 0 else np.max(err)
+        ax.loglog(n, y0 * (n / n[0]) ** (-expected_rate), "k--", lw=0.8, label=f"h^{expected_rate:g} reference")
+    ax.set_xlabel("number of elements n  (h = L / n)")
+    ax.set_ylabel("relative frequency error |ω_FE − ω| / ω  [–]")
+    ax.set_title("Finite-element convergence")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, which="both")
+    return ax.figure

@@ -1,0 +1,153 @@
+"""Rerun recordings read back: entity paths, row counts, values, blueprint, headless spawn."""
+
+import time
+
+import numpy as np
+import pytest
+import rerun as rr
+
+import febeam
+from febeam.errors import AnalysisError
+from febeam.viz import rrd_read
+from febeam.viz.rerun_log import FrfCurve, Trace, omega_i_key, viewer_can_spawn, write_recording
+from febeam.viz.shapes import smooth_deflection
+
+OMEGA_I = (0.0, 15.6)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory):
+    rr.set_strict_mode(True)
+    beam = febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=20)
+    system = beam.system()
+    modal = febeam.modes(system, 3)
+    t = np.arange(30_000) * 1e-4
+    tip = system.dof("w20")
+    traces, frfs = [], []
+    for k, wi in enumerate(OMEGA_I):
+        q = (k + 1) * 1e-4 * np.exp(-wi * t) * np.sin(540.0 * t)
+        u = np.outer(q, modal.shapes[:, 0])
+        traces.append(Trace(omega_i=wi, t=t, x=u[:, tip], F=20 * np.exp(-wi * t) * np.sin(534.1 * t), u=u,
+                            output="tip", load_at=0.013, output_at=0.13))
+        w = np.linspace(450.0, 650.0, 2001)
+        zeta = 0.028 if wi == 0 else 0.002
+        frfs.append(FrfCurve(wi, w, 1 / np.abs(549.2**2 - w**2 + 2j * zeta * 549.2 * w), q_eff=1 / (2 * zeta)))
+    path = tmp_path_factory.mktemp("rrd") / "run.rrd"
+    t0 = time.perf_counter()
+    info = write_recording(path, system=system, modal=modal, traces=traces, frfs=frfs,
+                           summary="# acrylic\nmodel text", qeff_table="| ωi | Q |", recording_id="test-run",
+                           frame_dt=2 * np.pi / 534.1 / 12, max_frames=500)
+    elapsed = time.perf_counter() - t0
+    return dict(path=path, info=info, system=system, modal=modal, traces=traces, frfs=frfs, elapsed=elapsed)
+
+
+def test_entity_paths_and_timelines(recorded):
+    paths = set(rrd_read.entity_paths(recorded["path"]))
+    for wi in OMEGA_I:
+        key = omega_i_key(wi)
+        for ent in (f"/response/x/{key}", f"/response/z/{key}", f"/excitation/F/{key}", f"/excitation/f/{key}",
+                    f"/beam/deflection/{key}", f"/beam/undeformed/{key}", f"/beam/markers/{key}",
+                    f"/frf/normalised/{key}", f"/frf/magnitude/{key}", f"/frf_bars/{key}"):
+            assert ent in paths, ent
+    for j in (1, 2, 3):
+        assert f"/modes/mode_{j}" in paths
+    assert {"/info/model", "/info/qeff", "/beam/deflection"} <= paths
+    assert set(rrd_read.timelines(recorded["path"])) == {"time", "frame", "omega_mrad_s"}
+    assert rrd_read.n_blueprints(recorded["path"]) == 1
+    assert omega_i_key(15.6) == "omega_i_15_6" and omega_i_key(0) == "omega_i_0"
+
+
+def test_time_series_values_are_exact(recorded):
+    for tr in recorded["traces"]:
+        t, x = rrd_read.scalars(recorded["path"], f"/response/x/{tr.key}")
+        assert len(x) == 30_000
+        np.testing.assert_array_equal(x, tr.x)
+        np.testing.assert_allclose(t, tr.t, atol=1e-9)
+        _, z = rrd_read.scalars(recorded["path"], f"/response/z/{tr.key}")
+        # z = e^(omega_i t) x computed independently here
+        np.testing.assert_allclose(z, np.exp(tr.omega_i * tr.t) * tr.x, rtol=1e-13, atol=0)
+        _, f = rrd_read.scalars(recorded["path"], f"/excitation/f/{tr.key}")
+        np.testing.assert_allclose(f, 20 * np.sin(534.1 * tr.t), rtol=1e-12, atol=1e-12)
+
+
+def test_animated_beam_is_scaled_and_the_scale_is_recorded(recorded):
+    system, tr = recorded["system"], recorded["traces"][1]
+    scale = rrd_read.static_values(recorded["path"], "/beam/deflection", "deflection_scale")[0]
+    peak = max(np.abs(t.u).max() for t in recorded["traces"])
+    assert scale == pytest.approx(0.15 * 0.13 / peak)
+    assert recorded["info"].deflection_scale == pytest.approx(scale)
+    t_frames, strips = rrd_read.line_strips(recorded["path"], f"/beam/deflection/{tr.key}", timeline="frame")
+    stride = round(2 * np.pi / 534.1 / 12 / 1e-4)
+    assert strips.shape[0] == 500 and recorded["info"].n_frames == 500
+    np.testing.assert_array_equal(t_frames, np.arange(500))
+    t_time, _ = rrd_read.line_strips(recorded["path"], f"/beam/deflection/{tr.key}", timeline="time")
+    np.testing.assert_allclose(t_time, tr.t[::stride][:500], atol=1e-9)
+    k = 123
+    x, w = smooth_deflection(system, tr.u[k * stride], per_element=4)
+    np.testing.assert_allclose(strips[k, :, 0], x, rtol=1e-6)
+    np.testing.assert_allclose(strips[k, :, 2], scale * w, rtol=1e-5, atol=1e-7)  # float32 in the file
+    _, rest = rrd_read.line_strips(recorded["path"], f"/beam/undeformed/{tr.key}", timeline=None)
+    assert np.all(rest[0, :, 2] == 0) and np.allclose(rest[0, :, 1], strips[0, 0, 1])  # beside it, same y
+
+
+def test_mode_shapes_are_static_and_labelled(recorded):
+    system, modal = recorded["system"], recorded["modal"]
+    for j in range(3):
+        _, pts = rrd_read.line_strips(recorded["path"], f"/modes/mode_{j + 1}", timeline=None)
+        x, w = smooth_deflection(system, modal.shapes[:, j])
+        np.testing.assert_allclose(pts[0, :, 2], 0.2 * 0.13 * w / np.abs(w).max(), rtol=1e-5, atol=1e-7)
+        label = rrd_read.static_values(recorded["path"], f"/modes/mode_{j + 1}", "LineStrips3D:labels")[0]
+        assert f"{modal.omega[j]:.5g} rad/s" in label
+
+
+def test_frf_curves(recorded):
+    for c in recorded["frfs"]:
+        seq, y = rrd_read.scalars(recorded["path"], f"/frf/normalised/{c.key}", timeline="omega_mrad_s")
+        np.testing.assert_array_equal(seq, np.round(c.omega * 1000).astype(int))
+        np.testing.assert_allclose(y, c.magnitude / c.magnitude.max(), rtol=1e-15)
+        assert y.max() == 1.0
+        w, bars = rrd_read.bar_chart(recorded["path"], f"/frf_bars/{c.key}")
+        np.testing.assert_array_equal(w, c.omega)
+        np.testing.assert_allclose(bars, y)
+
+
+def test_text_panels(recorded):
+    assert rrd_read.static_text(recorded["path"], "/info/model").startswith("# acrylic")
+    assert rrd_read.static_text(recorded["path"], "/info/qeff") == "| ωi | Q |"
+
+
+def test_recording_is_fast_and_leaves_no_temporary_file(recorded):
+    assert recorded["elapsed"] < 10.0
+    assert [p.name for p in recorded["path"].parent.iterdir()] == ["run.rrd"]
+
+
+def test_spawn_on_a_headless_machine_writes_the_file_and_says_why(tmp_path, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    ok, why = viewer_can_spawn()
+    assert not ok and why
+    t = np.linspace(0, 1, 11)
+    t0 = time.perf_counter()
+    info = write_recording(tmp_path / "s.rrd", traces=[Trace(0.0, t, np.sin(t), np.cos(t))], spawn=True)
+    assert time.perf_counter() - t0 < 5.0
+    assert not info.spawned and "not starting a Rerun viewer" in info.message
+    _, x = rrd_read.scalars(tmp_path / "s.rrd", "/response/x/omega_i_0")
+    np.testing.assert_array_equal(x, np.sin(t))
+
+
+def test_no_viewer_without_the_executable(monkeypatch):
+    monkeypatch.setenv("PATH", "/nonexistent")
+    monkeypatch.setenv("DISPLAY", ":0")
+    ok, why = viewer_can_spawn()
+    assert not ok and "not on PATH" in why
+
+
+def test_bad_input(tmp_path):
+    t = np.linspace(0, 1, 11)
+    with pytest.raises(AnalysisError, match="x must have the shape of t"):
+        Trace(0.0, t, np.zeros(5), np.zeros(11))
+    with pytest.raises(AnalysisError, match="distinct decay exponents"):
+        write_recording(tmp_path / "d.rrd", traces=[Trace(1.0, t, t, t), Trace(1.0, t, t, t)])
+    with pytest.raises(AnalysisError, match="strictly increasing"):
+        FrfCurve(0.0, np.array([2.0, 1.0]), np.array([1.0, 1.0]))
+    assert not list(tmp_path.iterdir())

@@ -1,0 +1,96 @@
+"""Figures: each returns its Figure, axes have units, marks match closed forms."""
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+import febeam
+from febeam.viz import figures
+from febeam.viz.rerun_log import FrfCurve, Trace
+
+
+def _labels_have_units(fig):
+    for ax in fig.axes:
+        for lab in (ax.get_xlabel(), ax.get_ylabel()):
+            assert lab and ("[" in lab or "(" in lab), f"axis label without a unit: {lab!r}"
+
+
+def _legend_texts(ax):
+    return [t.get_text() for t in ax.get_legend().get_texts()]
+
+
+@pytest.fixture(scope="module")
+def beam_system():
+    return febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=20).system()
+
+
+def test_envelope_marks_match_the_closed_form():
+    # x(t) = A t e^(-a t) sin(w t): envelope A t e^(-a t), maximum A / (a e) at t = 1/a (eq. 2-18 form)
+    A, a, w = 2e-3, 5.0, 99.87
+    t = np.arange(0, 1.0, 1e-4)
+    x = A * t * np.exp(-a * t) * np.sin(w * t)
+    env = figures.hilbert_envelope(x)
+    k = np.argmax(env)
+    assert env[k] == pytest.approx(A / (a * np.e), rel=2e-3)
+    assert t[k] == pytest.approx(1 / a, abs=5e-3)
+    fig = figures.envelope_plot(t, x, x_max_theory=A / (a * np.e), t_max_theory=1 / a)
+    assert isinstance(fig, Figure)
+    _labels_have_units(fig)
+    texts = " ".join(_legend_texts(fig.axes[0]))
+    assert "Hilbert envelope" in texts and "X_max" in texts and "t_max = 0.2" in texts
+
+
+def test_frf_plot_normalises_every_curve():
+    w = np.linspace(50, 150, 501)
+    curves = [FrfCurve(wi, w, 1 / np.abs(1e4 - w**2 + 2j * (5 - wi) * w + 1e-3), q_eff=q)
+              for wi, q in ((0, 10.0), (5, 1000.0))]
+    fig = figures.frf_plot(curves, omega_r=99.87)
+    ax = fig.axes[0]
+    peaks = [line.get_ydata().max() for line in ax.get_lines()[:2]]
+    np.testing.assert_allclose(peaks, 1.0)
+    _labels_have_units(fig)
+    assert any("Q_eff = 1000" in s for s in _legend_texts(ax))
+
+
+def test_qeff_plots_on_given_axes():
+    from matplotlib.figure import Figure as F
+
+    fig = F()
+    ax1, ax2 = fig.subplots(1, 2)
+    assert figures.qeff_omega_i_plot([0, 2.5, 5, 7.5], [10, 30, 800, 25], ax=ax1, omega_i_star=5.0) is fig
+    T = np.arange(10.0, 101.0, 10.0)
+    assert figures.qeff_record_length_plot(T, 31.4 * T, ax=ax2, omega_i=5.0) is fig
+    assert "31.4 per s" in " ".join(_legend_texts(ax2))
+    _labels_have_units(fig)
+
+
+def test_model_figures(beam_system, tmp_path):
+    modal = febeam.modes(beam_system, 3)
+    damped = beam_system.with_rayleigh(0.0, 2 * 0.028 / 549.2)
+    poles = febeam.poles(damped, 3)
+    for fig in (figures.mode_shapes_plot(beam_system, modal), figures.pole_map_plot(poles, highlight=1)):
+        assert isinstance(fig, Figure)
+        _labels_have_units(fig)
+        assert fig.axes[0].get_legend() is not None
+    path = figures.save_figure(figures.mode_shapes_plot(beam_system, modal), tmp_path / "modes.png")
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["modes.png"]
+
+
+def test_convergence_plot_shows_the_fourth_order_slope():
+    beam = febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=4)
+    ns = np.array([2, 4, 8, 16])
+    exact = [beam.analytic_frequency(bl) for bl in (1.875104068711961, 4.694091132974174)]
+    omega = np.array([febeam.modes(beam.refined(int(n)).system(), 2).omega for n in ns])
+    fig = figures.convergence_plot(ns, omega, exact)
+    texts = _legend_texts(fig.axes[0])
+    slope1 = float(texts[0].split("slope ")[1].rstrip(")"))
+    assert slope1 == pytest.approx(4.0, abs=0.3)
+    _labels_have_units(fig)
+
+
+def test_response_plot_has_four_panels():
+    t = np.linspace(0, 1, 200)
+    fig = figures.response_plot(Trace(2.0, t, np.sin(50 * t) * np.exp(-2 * t), np.sin(50 * t), output="tip"))
+    assert len(fig.axes) == 4
+    assert fig.axes[1].get_lines()[0].get_ydata()[-1] == pytest.approx(np.sin(50.0))
