@@ -97,7 +97,10 @@ def _normalise(system: LinearSystem, shapes: np.ndarray) -> np.ndarray:
     shapes = shapes / norms
     trans = system.base_influence != 0
     ref = np.where(trans[:, None], shapes, 0.0) if trans.any() else shapes
-    idx = np.argmax(np.abs(ref), axis=0)
+    # The first component within 1e-6 of the largest: on a symmetric structure the two ends tie, and
+    # argmax alone would let round-off pick the sign (solvers then disagree on antisymmetric modes).
+    a = np.abs(ref)
+    idx = np.argmax(a >= (1 - 1e-6) * a.max(axis=0), axis=0)
     signs = np.sign(ref[idx, np.arange(shapes.shape[1])])
     signs[signs == 0] = 1.0
     return shapes * signs
@@ -127,6 +130,29 @@ def _shift_invert(system: LinearSystem, n: int, sigma: float | None) -> tuple[np
     v0 = np.cos(np.arange(K.shape[0]) * 0.7) + 1.0
     lam, vec = spla.eigsh(K, k=n, M=M, sigma=sigma, which="LM", OPinv=OPinv, v0=v0)
     return lam, vec, count
+
+
+def _rigid_count(system: LinearSystem, omega: np.ndarray, method: str) -> int:
+    """Number of rigid-body modes among ``omega``.
+
+    Beams: exact, from the support kinematics.  A dense or shift-invert solve
+    returns a rigid mode at about ``sqrt(eps * lambda_max)``, which on a beam
+    mesh exceeds any threshold relative to the modes asked for (60 free-free
+    elements: 0.17 rad/s).  Other systems: ``omega^2`` below ``1e-9`` of the
+    spectrum's scale ``max(K_ii / M_ii)``.
+    """
+    if method == "flexibility":
+        return int(np.sum(omega == 0.0))
+    if system.mesh is not None:
+        from .beam_flexibility import BeamFlexibility
+
+        return min(len(omega), BeamFlexibility(system).rigid.shape[1])
+    dk = np.abs(system.K.diagonal())
+    dm = np.abs(system.M.diagonal())
+    lam_scale = float(np.max(dk / np.where(dm > 0, dm, np.inf))) if dk.size else 0.0
+    if lam_scale <= 0.0:
+        return len(omega)
+    return int(np.sum(omega**2 <= 1e-9 * lam_scale))
 
 
 def modes(system: LinearSystem, n: int | None = None, *, method: str = "auto", sigma: float | None = None) -> ModalResult:
@@ -183,9 +209,7 @@ def modes(system: LinearSystem, n: int | None = None, *, method: str = "auto", s
         if n >= n_dof - 2:
             raise AnalysisError(f"n must be below n_dof - 2 = {n_dof - 2} for method='flexibility', got {n}")
         omega, vec, n_iter = lowest_modes(system, n)
-    # Rigid-body modes: zero up to round-off relative to the spectrum's scale.
-    scale = omega[-1] if omega[-1] > 0 else 1.0
-    n_rigid = int(np.sum(omega <= 1e-6 * scale)) if method != "flexibility" else int(np.sum(omega == 0.0))
+    n_rigid = _rigid_count(system, omega, method)
     omega = np.where(np.arange(len(omega)) < n_rigid, 0.0, omega)
     shapes = _normalise(system, vec)
     gamma = shapes.T @ (system.M @ system.base_influence)
