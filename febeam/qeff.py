@@ -1,0 +1,407 @@
+"""Effective quality factor of an amplitude-frequency curve.
+
+``Q_eff = omega_p / delta_omega`` (eq. 2-5), with ``delta_omega`` the width of
+the curve at ``1/sqrt(2)`` of its peak *amplitude* (not power).  Two
+estimators, one result type:
+
+* :func:`half_power` — read the peak and the two band edges off the sampled
+  curve: a parabola through the three samples at the peak, band edges
+  interpolated linearly between the samples that bracket the level;
+* :func:`parametric` — fit a single-mode model
+  ``|H| = A / |omega_n^2 - omega^2 + 2 i zeta omega_n omega|`` to the samples
+  around the peak and take the model's exact half-power band.  It needs only a
+  few samples across the peak, so it keeps working when the band is narrower
+  than a few grid steps.  It describes damping-limited curves; a curve limited
+  by the record length (Q_eff at omega_i = omega_i*) has a different, sinc-like
+  shape, for which the half-power reading on a fine grid is the right estimate.
+
+Bad data raise :class:`~febeam.errors.AnalysisError` (a peak on the grid
+boundary, a band edge outside the data, too few samples to fit); a band that
+holds fewer than ``min_points`` samples gives a :class:`ResolutionWarning`
+and ``resolved=False``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from . import _checks
+from .errors import AnalysisError
+from .qeff_theory import ZETA_HALF_POWER_LIMIT, half_power_band
+
+_SQRT2 = math.sqrt(2.0)
+METHODS = ("half-power", "parametric")
+
+
+class ResolutionWarning(UserWarning):
+    """The half-power band holds too few samples for a reliable Q_eff."""
+
+
+class BandEdgeError(AnalysisError):
+    """A half-power band edge lies outside the frequency grid (or the peak is on its boundary)."""
+
+
+@dataclass(frozen=True, eq=False)
+class QeffResult:
+    """Effective quality factor of one resonance peak.
+
+    Attributes
+    ----------
+    q_eff : float
+        ``omega_peak / bandwidth``.
+    omega_peak : float
+        Peak frequency omega_p [rad/s].
+    bandwidth : float
+        Half-power (1/sqrt(2) amplitude) width ``omega_high - omega_low`` [rad/s].
+    omega_low, omega_high : float
+        Band edges [rad/s].
+    peak_amplitude : float
+        Amplitude at the peak (units of the curve).
+    method : str
+        ``"half-power"`` or ``"parametric"``.
+    record_length : float or None
+        Length of the time record the curve came from [s], when known.
+    n_in_band : int
+        Samples of the curve inside ``[omega_low, omega_high]``.
+    grid_step : float
+        Median spacing of the frequency grid near the peak [rad/s].
+    resolved : bool
+        ``n_in_band >= min_points`` (half-power) or a fit on enough samples.
+    omega_n_fit, zeta_fit : float or None
+        Parameters of the fitted single-mode model (parametric only) [rad/s, -].
+    """
+
+    q_eff: float
+    omega_peak: float
+    bandwidth: float
+    omega_low: float
+    omega_high: float
+    peak_amplitude: float
+    method: str
+    record_length: float | None
+    n_in_band: int
+    grid_step: float
+    resolved: bool
+    omega_n_fit: float | None = None
+    zeta_fit: float | None = None
+
+    @property
+    def record_resolution(self) -> float | None:
+        """``2 pi / record_length`` [rad/s], the FFT bin spacing of the record."""
+        return None if self.record_length is None else 2 * math.pi / self.record_length
+
+    def as_dict(self) -> dict:
+        """The scalar fields as a JSON-ready dict."""
+        return {
+            "q_eff": self.q_eff, "omega_peak": self.omega_peak, "bandwidth": self.bandwidth,
+            "omega_low": self.omega_low, "omega_high": self.omega_high,
+            "peak_amplitude": self.peak_amplitude, "method": self.method,
+            "record_length": self.record_length, "n_in_band": self.n_in_band,
+            "grid_step": self.grid_step, "resolved": self.resolved,
+            "omega_n_fit": self.omega_n_fit, "zeta_fit": self.zeta_fit,
+        }
+
+    def __repr__(self) -> str:
+        rec = "" if self.record_length is None else f", T={self.record_length:.6g} s"
+        flag = "" if self.resolved else ", UNRESOLVED"
+        return (f"QeffResult(Q_eff={self.q_eff:.6g}, omega_p={self.omega_peak:.6g} rad/s, "
+                f"band={self.omega_low:.6g}..{self.omega_high:.6g} rad/s ({self.bandwidth:.4g}), "
+                f"method={self.method!r}, {self.n_in_band} samples in band{rec}{flag})")
+
+
+# --------------------------------------------------------------------- input
+def _curve(omega, response, search):
+    w = np.asarray(omega, dtype=float)
+    r = np.asarray(response)
+    if w.ndim != 1 or w.size < 3:
+        raise AnalysisError(f"omega must be a 1-D array of at least 3 frequencies [rad/s], got shape {w.shape}")
+    if r.shape != w.shape:
+        raise AnalysisError(f"the response must have the shape of omega {w.shape}, got {r.shape}")
+    if not np.issubdtype(r.dtype, np.number):
+        raise AnalysisError(f"the response must be numeric, got dtype {r.dtype}")
+    if not (np.all(np.isfinite(w)) and np.all(np.isfinite(r))):
+        raise AnalysisError("omega and the response must be finite (no NaN or inf)")
+    if np.any(np.diff(w) <= 0):
+        raise AnalysisError("omega must be strictly increasing")
+    if not np.iscomplexobj(r) and np.any(r < 0):
+        raise AnalysisError("a real response must be an amplitude (>= 0); pass the complex FRF or its magnitude")
+    if search is not None:
+        lo, hi = (_checks.finite("search[0]", search[0], AnalysisError), _checks.finite("search[1]", search[1], AnalysisError))
+        if not lo < hi:
+            raise AnalysisError(f"search must be (low, high) with low < high [rad/s], got {search!r}")
+        keep = (w >= lo) & (w <= hi)
+        if keep.sum() < 3:
+            raise AnalysisError(
+                f"search window {lo:.6g}..{hi:.6g} rad/s holds {int(keep.sum())} samples of a grid "
+                f"{w[0]:.6g}..{w[-1]:.6g} rad/s; at least 3 are needed"
+            )
+        w, r = w[keep], r[keep]
+    return w, r
+
+
+def _peak(w: np.ndarray, a: np.ndarray) -> int:
+    k = int(np.argmax(a))
+    if a[k] <= 0:
+        raise AnalysisError("the amplitude curve is zero everywhere: no peak to measure")
+    if k == 0 or k == w.size - 1:
+        side = "lower" if k == 0 else "upper"
+        raise BandEdgeError(
+            f"the peak lies on the {side} boundary of the frequency grid (omega = {w[k]:.6g} rad/s, grid "
+            f"{w[0]:.6g}..{w[-1]:.6g} rad/s): it may lie outside the data; widen the grid"
+        )
+    return k
+
+
+def _parabolic_peak(w: np.ndarray, a: np.ndarray, k: int) -> tuple[float, float]:
+    x = w[k - 1:k + 2]
+    y = a[k - 1:k + 2]
+    c2, c1, c0 = np.polyfit(x - x[1], y, 2)
+    if c2 >= 0:
+        return float(w[k]), float(a[k])
+    xv = -c1 / (2 * c2)
+    xv = float(np.clip(xv, x[0] - x[1], x[2] - x[1]))
+    return float(x[1] + xv), float(max(c0 + c1 * xv + c2 * xv**2, a[k]))
+
+
+def _grid_step(w: np.ndarray, k: int) -> float:
+    lo, hi = max(0, k - 3), min(w.size, k + 4)
+    return float(np.median(np.diff(w[lo:hi])))
+
+
+# ----------------------------------------------------------------- estimators
+def half_power(omega, response, *, record_length: float | None = None, search=None,
+               peak: str = "parabolic", min_points: int = 3) -> QeffResult:
+    """Q_eff from the half-power (1/sqrt(2) amplitude) band of a sampled curve.
+
+    Parameters
+    ----------
+    omega : array_like, shape (n,)
+        Strictly increasing frequencies [rad/s].
+    response : array_like, shape (n,)
+        Amplitude (>= 0) or complex FRF (its magnitude is used).
+    record_length : float, optional
+        Length of the time record behind the curve [s] (carried into the result).
+    search : (float, float), optional
+        Only the samples with ``search[0] <= omega <= search[1]`` [rad/s] are
+        used: one mode of a multi-mode curve.
+    peak : {"parabolic", "sample"}
+        Peak from a parabola through the three highest samples, or the
+        highest sample itself.
+    min_points : int
+        Fewer samples inside the band give a :class:`ResolutionWarning`.
+
+    Returns
+    -------
+    QeffResult
+
+    Raises
+    ------
+    BandEdgeError
+        If the peak is on the grid boundary or the curve does not fall to
+        ``peak / sqrt(2)`` on both sides within the data.
+
+    Notes
+    -----
+    Eq. 2-5, :math:`Q_{eff} = \\omega_p / \\Delta\\omega`, with the band edges where
+    :math:`|H(\\omega)| = |H(\\omega_p)|/\\sqrt{2}`, each interpolated linearly
+    between the two samples that bracket that level.
+    """
+    _checks.one_of("peak", peak, ("parabolic", "sample"), AnalysisError)
+    min_points = _checks.count("min_points", min_points, 1, AnalysisError)
+    if record_length is not None:
+        record_length = _checks.positive("record_length", record_length, AnalysisError)
+    w, r = _curve(omega, response, search)
+    a = np.abs(r).astype(float)
+    k = _peak(w, a)
+    wp, ap = _parabolic_peak(w, a, k) if peak == "parabolic" else (float(w[k]), float(a[k]))
+    level = ap / _SQRT2
+    below = np.flatnonzero(a[:k] < level)
+    if below.size == 0:
+        raise BandEdgeError(
+            f"the lower half-power edge lies below the grid: the curve does not fall to {level:.4g} "
+            f"(peak / sqrt 2) between {w[0]:.6g} and the peak at {wp:.6g} rad/s; extend the grid downwards"
+        )
+    j = int(below[-1])
+    w_lo = float(w[j] + (level - a[j]) * (w[j + 1] - w[j]) / (a[j + 1] - a[j]))
+    above = np.flatnonzero(a[k + 1:] < level)
+    if above.size == 0:
+        raise BandEdgeError(
+            f"the upper half-power edge lies above the grid: the curve does not fall to {level:.4g} "
+            f"(peak / sqrt 2) between the peak at {wp:.6g} and {w[-1]:.6g} rad/s; extend the grid upwards"
+        )
+    j = k + 1 + int(above[0])
+    w_hi = float(w[j - 1] + (level - a[j - 1]) * (w[j] - w[j - 1]) / (a[j] - a[j - 1]))
+    n_in = int(np.count_nonzero((w >= w_lo) & (w <= w_hi)))
+    resolved = n_in >= min_points
+    if not resolved:
+        warnings.warn(
+            f"only {n_in} samples lie inside the half-power band {w_lo:.6g}..{w_hi:.6g} rad/s "
+            f"(grid step {_grid_step(w, k):.3g} rad/s); the band edges are interpolated across steps as wide "
+            f"as the band: refine the grid around the peak or use method='parametric'",
+            ResolutionWarning, stacklevel=2,
+        )
+    bw = w_hi - w_lo
+    return QeffResult(wp / bw, wp, bw, w_lo, w_hi, ap, "half-power", record_length, n_in,
+                      _grid_step(w, k), resolved)
+
+
+def _model_abs(p, w):
+    logA, wn, zeta = p
+    return np.exp(logA) / np.abs(wn**2 - w**2 + 2j * zeta * wn * w)
+
+
+def parametric(omega, response, *, record_length: float | None = None, search=None,
+               fit_level: float = 0.5, min_points: int = 5) -> QeffResult:
+    """Q_eff from a single-mode model fitted to the curve around its peak.
+
+    Parameters
+    ----------
+    omega : array_like, shape (n,)
+        Strictly increasing frequencies [rad/s].
+    response : array_like, shape (n,)
+        Amplitude (>= 0) or complex FRF.  Complex data are fitted with the
+        complex model (linear least squares); amplitudes with ``|model|``
+        (nonlinear least squares).
+    record_length : float, optional
+        Record length [s], carried into the result.
+    search : (float, float), optional
+        Frequency window of the mode [rad/s].
+    fit_level : float
+        The fit uses the contiguous samples around the peak whose amplitude
+        is at least ``fit_level * peak`` (0 < fit_level < 1), and never fewer
+        than ``min_points``.
+    min_points : int
+        Minimum number of samples in the fit (>= 4).
+
+    Returns
+    -------
+    QeffResult
+        ``method="parametric"``, ``omega_n_fit``, ``zeta_fit``; the band is the
+        model's exact half-power band, so it may lie between grid samples.
+
+    Raises
+    ------
+    AnalysisError
+        Peak on the grid boundary, too few samples, or a fit that is not an
+        underdamped resonance.
+
+    Notes
+    -----
+    Model (eq. 2-3): :math:`H(\\omega) = R / (\\omega_n^2 - \\omega^2 + 2i\\zeta\\omega_n\\omega)`.
+    For complex data the equation :math:`H(\\omega)(a - \\omega^2 + i b \\omega) = R`
+    with :math:`a = \\omega_n^2`, :math:`b = 2\\zeta\\omega_n` is linear in
+    (a, b, R).  Q_eff is then that of the fitted curve:
+    :math:`\\omega_\\pm^2 = \\omega_n^2(1 - 2\\zeta^2 \\pm 2\\zeta\\sqrt{1-\\zeta^2})`.
+    """
+    if record_length is not None:
+        record_length = _checks.positive("record_length", record_length, AnalysisError)
+    fit_level = _checks.finite("fit_level", fit_level, AnalysisError)
+    if not 0 < fit_level < 1:
+        raise AnalysisError(f"fit_level must satisfy 0 < fit_level < 1, got {fit_level}")
+    min_points = _checks.count("min_points", min_points, 4, AnalysisError)
+    w, r = _curve(omega, response, search)
+    a = np.abs(r).astype(float)
+    k = _peak(w, a)
+    lo = k
+    while lo > 0 and a[lo - 1] >= fit_level * a[k]:
+        lo -= 1
+    hi = k
+    while hi < w.size - 1 and a[hi + 1] >= fit_level * a[k]:
+        hi += 1
+    while hi - lo + 1 < min_points and (lo > 0 or hi < w.size - 1):
+        if lo > 0 and (hi == w.size - 1 or k - lo <= hi - k):
+            lo -= 1
+        else:
+            hi += 1
+    if hi - lo + 1 < min_points:
+        raise AnalysisError(f"the curve has {hi - lo + 1} samples; the fit needs min_points = {min_points}")
+    ws, rs, as_ = w[lo:hi + 1], r[lo:hi + 1], a[lo:hi + 1]
+    if np.iscomplexobj(r):
+        # H (a - w^2 + i b w) = R, unknowns a, b, Re R, Im R; weight 1/|H| equalises the rows.
+        wt = 1.0 / as_
+        A = np.column_stack([rs, 1j * ws * rs, -np.ones_like(rs), -1j * np.ones_like(rs)]) * wt[:, None]
+        rhs = ws**2 * rs * wt
+        sol, *_ = np.linalg.lstsq(np.vstack([A.real, A.imag]), np.concatenate([rhs.real, rhs.imag]), rcond=None)
+        a_fit, b_fit = sol[0], sol[1]
+        if not a_fit > 0:
+            raise AnalysisError(f"the complex single-mode fit gives omega_n^2 = {a_fit:.4g} <= 0: not a resonance")
+        wn = math.sqrt(a_fit)
+        zeta = abs(b_fit) / (2 * wn)
+    else:
+        wp0 = float(w[k])
+        # initial damping from the fit window's width (or a grid step if it is narrow)
+        width = max(float(ws[-1] - ws[0]), 2 * _grid_step(w, k))
+        zeta0 = min(max(width / (4 * wp0), 1e-6), 0.3)
+        A0 = a[k] * 2 * zeta0 * wp0**2
+        res = scipy.optimize.least_squares(
+            lambda p: (_model_abs(p, ws) - as_) / a[k],
+            x0=[math.log(A0), wp0, zeta0],
+            bounds=([-np.inf, ws[0] * 0.5, 0.0], [np.inf, ws[-1] * 2.0, 0.999]),
+            x_scale=[1.0, wp0 * zeta0 + 1e-12, zeta0], xtol=1e-14, ftol=1e-14, gtol=1e-14,
+        )
+        if not res.success:
+            raise AnalysisError(f"the single-mode fit did not converge: {res.message}")
+        _, wn, zeta = res.x
+    if not zeta < ZETA_HALF_POWER_LIMIT:
+        raise AnalysisError(
+            f"the fitted damping ratio {zeta:.4g} is beyond {ZETA_HALF_POWER_LIMIT:.4f}: "
+            "no half-power band above 0 rad/s; not a resonance peak"
+        )
+    if zeta == 0:
+        raise AnalysisError("the fitted damping ratio is 0: the curve is not resolved by a single-mode model")
+    w_lo, wp, w_hi = (float(v) for v in half_power_band(wn, zeta))
+    peak_amp = float(np.max(a)) if not np.iscomplexobj(r) else float(a[k])
+    if not np.iscomplexobj(r):
+        peak_amp = float(_model_abs(res.x, np.array([wp]))[0])
+    n_in = int(np.count_nonzero((w >= w_lo) & (w <= w_hi)))
+    bw = w_hi - w_lo
+    return QeffResult(wp / bw, wp, bw, w_lo, w_hi, peak_amp, "parametric", record_length, n_in,
+                      _grid_step(w, k), True, float(wn), float(zeta))
+
+
+def estimate(omega, response, method: str = "half-power", **kwargs) -> QeffResult:
+    """Q_eff of a curve by ``method`` (``"half-power"`` or ``"parametric"``).
+
+    Parameters
+    ----------
+    omega : array_like, shape (n,)
+        Frequencies [rad/s].
+    response : array_like, shape (n,)
+        Amplitude or complex FRF.
+    method : {"half-power", "parametric"}
+        Estimator.
+    **kwargs
+        Passed to :func:`half_power` or :func:`parametric`.
+
+    Returns
+    -------
+    QeffResult
+    """
+    _checks.one_of("method", method, METHODS, AnalysisError)
+    fn = half_power if method == "half-power" else parametric
+    return fn(omega, response, **kwargs)
+
+
+def qeff(frf, method: str = "half-power", **kwargs) -> QeffResult:
+    """Q_eff of a :class:`~febeam.spectral.FRF` (its record length is carried over).
+
+    Parameters
+    ----------
+    frf : FRF
+        From :func:`febeam.spectral.frf`.
+    method : {"half-power", "parametric"}
+        Estimator.
+    **kwargs
+        Passed to the estimator (``search=(lo, hi)`` picks one mode).
+
+    Returns
+    -------
+    QeffResult
+    """
+    kwargs.setdefault("record_length", frf.record_length)
+    return estimate(frf.omega, frf.H, method, **kwargs)

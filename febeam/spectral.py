@@ -1,0 +1,434 @@
+"""Spectra and frequency-response functions of target signals.
+
+A complex-frequency test applies ``F(t) = e^{-Omega t} f(t)`` and records
+``x(t)``; the quantities of interest are the *target* signals (section 2.2)
+
+.. math:: z(t) = T^{-1}[x](t) = e^{\\Omega t} x(t), \\qquad
+          f(t) = T^{-1}[F](t) = e^{\\Omega t} F(t),
+
+and the transfer function :math:`H(\\omega) = Z(\\omega) / F(\\omega)` of their
+discrete-time Fourier transforms (eqs. 4-11, 4-3; eq. 4-4 printed upside down,
+see REFERENCES.md).  Three ways to evaluate a transform of the samples
+``x[n] = x(t0 + n dt)``:
+
+* ``"fft"`` — the FFT on its own grid ``2 pi k / (n_fft dt)`` (full band);
+* ``"czt"`` — the chirp-z transform on any uniform grid (a zoom FFT), exact;
+* ``"dtft"`` — the sum :math:`\\sum_n w[n] x[n] e^{-i\\omega t_n}` evaluated
+  directly at arbitrary frequencies.
+
+The DTFT is defined at every frequency, so the grid may be far finer than
+the FFT spacing ``2 pi / T`` (the resolution limit the paper ran into for the
+acrylic beam).  A finer grid does not add information, but it samples the
+transform of the finite record exactly and lets the half-power band edges be
+located without interpolating across a coarse bin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.signal
+
+from . import _checks
+from .errors import AnalysisError
+
+METHODS = ("auto", "fft", "czt", "dtft")
+_UNIFORM_TOL = 1e-3  # max deviation of a sample time from the uniform grid, in units of dt
+_EXP_LIMIT = 700.0  # exp overflows near 709.8
+_DTFT_BLOCK = 2**22  # samples x frequencies per block of the direct DTFT
+
+
+# --------------------------------------------------------------------- helpers
+def time_grid(t) -> tuple[float, float, int]:
+    """Check that ``t`` is a uniform, increasing time grid; return ``(t0, dt, n)``.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s], n >= 2.
+
+    Returns
+    -------
+    t0 : float
+        First sample time [s].
+    dt : float
+        Sampling interval [s].
+    n : int
+        Number of samples.
+
+    Raises
+    ------
+    AnalysisError
+        If ``t`` is not one-dimensional, not finite, not increasing, or its
+        spacing deviates from uniform by more than 1e-3 dt anywhere.
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise AnalysisError(f"t must be a 1-D array of at least 2 sample times, got shape {t.shape}")
+    if not np.all(np.isfinite(t)):
+        raise AnalysisError("t must be finite, got NaN or inf sample times")
+    n = t.size
+    dt = (t[-1] - t[0]) / (n - 1)
+    if not dt > 0:
+        raise AnalysisError(f"t must be increasing, got t[0] = {t[0]!r} and t[-1] = {t[-1]!r}")
+    dev = np.abs(t - (t[0] + dt * np.arange(n)))
+    worst = int(np.argmax(dev))
+    if dev[worst] > _UNIFORM_TOL * dt:
+        steps = np.diff(t)
+        raise AnalysisError(
+            f"t must be uniformly sampled: steps range from {steps.min():.6g} to {steps.max():.6g} s "
+            f"(sample {worst} at t = {t[worst]:.6g} s is {dev[worst] / dt:.3g} dt off the uniform grid); "
+            "resample onto a uniform grid first"
+        )
+    return float(t[0]), float(dt), n
+
+
+def _signal(name: str, x, n: int) -> np.ndarray:
+    x = np.asarray(x)
+    if x.shape != (n,):
+        raise AnalysisError(f"{name} must have shape ({n},) like t, got {x.shape}")
+    if not np.issubdtype(x.dtype, np.number):
+        raise AnalysisError(f"{name} must be numeric, got dtype {x.dtype}")
+    x = x.astype(complex if np.iscomplexobj(x) else float)
+    if not np.all(np.isfinite(x)):
+        raise AnalysisError(f"{name} contains NaN or inf samples")
+    return x
+
+
+def _window(window, n: int) -> tuple[np.ndarray, str]:
+    if window is None or (isinstance(window, str) and window in ("rectangular", "boxcar", "none")):
+        return np.ones(n), "rectangular"
+    if isinstance(window, (str, tuple)):
+        try:
+            w = scipy.signal.get_window(window, n, fftbins=False)
+        except (ValueError, TypeError) as exc:
+            raise AnalysisError(f"window {window!r} is not a scipy.signal window name: {exc}") from None
+        return np.asarray(w, dtype=float), str(window)
+    w = np.asarray(window, dtype=float)
+    if w.shape != (n,):
+        raise AnalysisError(f"window must be a name or an array of shape ({n},), got shape {w.shape}")
+    if not np.all(np.isfinite(w)) or w.sum() <= 0:
+        raise AnalysisError("window array must be finite with a positive sum")
+    return w, "custom"
+
+
+def _frequencies(omega, dt: float) -> np.ndarray:
+    w = np.atleast_1d(np.asarray(omega, dtype=float))
+    if w.ndim != 1 or w.size == 0:
+        raise AnalysisError(f"omega must be a non-empty 1-D array of frequencies [rad/s], got shape {w.shape}")
+    if not np.all(np.isfinite(w)):
+        raise AnalysisError("omega must be finite")
+    nyquist = np.pi / dt
+    if np.abs(w).max() > nyquist * (1 + 1e-12):
+        raise AnalysisError(
+            f"omega must lie within the Nyquist frequency pi/dt = {nyquist:.6g} rad/s, "
+            f"got {np.abs(w).max():.6g} rad/s"
+        )
+    return w
+
+
+def _is_uniform(w: np.ndarray) -> bool:
+    if w.size < 3:
+        return False
+    d = np.diff(w)
+    return bool(d[0] > 0 and np.all(np.abs(d - d.mean()) <= 1e-9 * abs(d.mean())))
+
+
+def _dtft_direct(xw: np.ndarray, dt: float, w: np.ndarray) -> np.ndarray:
+    n = xw.size
+    out = np.empty(w.size, dtype=complex)
+    k = np.arange(n)
+    block = max(1, _DTFT_BLOCK // n)
+    for s in range(0, w.size, block):
+        ws = w[s:s + block]
+        out[s:s + block] = np.exp(-1j * dt * np.outer(ws, k)) @ xw
+    return out
+
+
+def _dtft_czt(xw: np.ndarray, dt: float, w: np.ndarray) -> np.ndarray:
+    step = (w[-1] - w[0]) / (w.size - 1)
+    return scipy.signal.czt(xw, m=w.size, w=np.exp(-1j * step * dt), a=np.exp(1j * w[0] * dt))
+
+
+# --------------------------------------------------------------------- results
+@dataclass(frozen=True, eq=False)
+class Spectrum:
+    """Discrete-time Fourier transform of one sampled signal.
+
+    Attributes
+    ----------
+    omega : ndarray, shape (n_freq,)
+        Frequencies [rad/s].
+    dft : ndarray, complex, shape (n_freq,)
+        :math:`\\sum_n w[n] x[n] e^{-i\\omega t_n}` (signal units).
+    window_sum : float
+        :math:`\\sum_n w[n]` (the number of samples for a rectangular window).
+    dt : float
+        Sampling interval [s].
+    record_length : float
+        ``n dt`` [s].
+    method : str
+        ``"fft"``, ``"czt"`` or ``"dtft"``.
+    window : str
+        Window name.
+    """
+
+    omega: np.ndarray
+    dft: np.ndarray
+    window_sum: float
+    dt: float
+    record_length: float
+    method: str
+    window: str
+
+    @property
+    def transform(self) -> np.ndarray:
+        """``dft * dt``: the continuous Fourier transform of the record [signal s]."""
+        return self.dft * self.dt
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """``2 |dft| / window_sum``: the amplitude of a sinusoid at each frequency (signal units)."""
+        return 2.0 * np.abs(self.dft) / self.window_sum
+
+    @property
+    def resolution(self) -> float:
+        """FFT bin spacing ``2 pi / record_length`` [rad/s]."""
+        return 2.0 * np.pi / self.record_length
+
+    def __repr__(self) -> str:
+        return (f"Spectrum({self.omega.size} frequencies {self.omega[0]:.6g}..{self.omega[-1]:.6g} rad/s, "
+                f"T={self.record_length:.6g} s, method={self.method!r}, window={self.window!r})")
+
+
+@dataclass(frozen=True, eq=False)
+class FRF:
+    """Frequency-response function ``H = Z / F`` of target signals.
+
+    Attributes
+    ----------
+    omega : ndarray, shape (n_freq,)
+        Frequencies [rad/s].
+    H : ndarray, complex, shape (n_freq,)
+        Transfer function, response units per load unit (m/N for a force).
+    response : Spectrum
+        Spectrum ``Z`` of the target response ``z = e^{omega_i t} x``.
+    load : Spectrum
+        Spectrum ``F`` of the target load ``f = e^{omega_i t} F``.
+    omega_i : float
+        Decay exponent removed from both signals [rad/s].
+    record_length : float
+        Record length [s].
+    method, window : str
+        How the spectra were evaluated.
+    """
+
+    omega: np.ndarray
+    H: np.ndarray
+    response: Spectrum
+    load: Spectrum
+    omega_i: float
+    record_length: float
+    method: str
+    window: str
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        """``|H|`` (the amplitude magnification factor beta of eq. 4-4, read as |Z/F|)."""
+        return np.abs(self.H)
+
+    @property
+    def load_level(self) -> np.ndarray:
+        """``|F| / max|F|``: where this is small, ``H`` is the ratio of two small numbers."""
+        a = np.abs(self.load.dft)
+        return a / a.max()
+
+    def __repr__(self) -> str:
+        return (f"FRF({self.omega.size} frequencies {self.omega[0]:.6g}..{self.omega[-1]:.6g} rad/s, "
+                f"omega_i={self.omega_i:.6g} rad/s, T={self.record_length:.6g} s, method={self.method!r})")
+
+
+# --------------------------------------------------------------------- analyses
+def target_signal(t, x, omega_i: float) -> np.ndarray:
+    """The target signal ``T^{-1}[x] = e^{omega_i t} x(t)``.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s] (the excitation starts at t = 0).
+    x : array_like, shape (n,)
+        Recorded signal (displacement [m] or load [N]).
+    omega_i : float
+        Decay exponent of the excitation [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``e^{omega_i t} x``.
+
+    Notes
+    -----
+    Section 2.2: :math:`z(t) = T_\\Omega^{-1}[x(t)] = e^{\\Omega t} x(t)`.
+    """
+    t = np.asarray(t, dtype=float)
+    omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
+    x = _signal("x", x, t.size)
+    top = float(np.max(omega_i * t)) if t.size else 0.0
+    if top > _EXP_LIMIT:
+        raise AnalysisError(
+            f"omega_i * t reaches {top:.4g}: e^(omega_i t) overflows; shorten the record "
+            f"(omega_i = {omega_i} rad/s allows t <= {_EXP_LIMIT / omega_i:.4g} s)"
+        )
+    return np.exp(omega_i * t) * x
+
+
+def spectrum(t, x, omega=None, *, method: str = "auto", window=None, n_fft: int | None = None) -> Spectrum:
+    """Discrete-time Fourier transform of a uniformly sampled signal.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform sample times [s].
+    x : array_like, shape (n,)
+        Samples.
+    omega : array_like, shape (n_freq,), optional
+        Frequencies [rad/s], within the Nyquist frequency ``pi/dt``.
+        Omitted: the FFT grid ``2 pi k / (n_fft dt)``, k = 0 .. n_fft/2.
+    method : {"auto", "fft", "czt", "dtft"}
+        ``"auto"``: FFT without ``omega``; chirp-z on a uniform grid of 16 or
+        more points; direct DTFT otherwise.  ``"fft"`` needs ``omega=None``;
+        ``"czt"`` needs a uniform ``omega``.
+    window : str, tuple or array_like, optional
+        A scipy.signal window name (``"hann"``, ``("tukey", 0.1)``) or an
+        array of shape (n,).  Default: rectangular.
+    n_fft : int, optional
+        FFT length (>= n, zero padding) for ``method="fft"``.
+
+    Returns
+    -------
+    Spectrum
+
+    Notes
+    -----
+    Eq. 4-11: :math:`X(\\omega) = \\sum_{n=0}^{N-1} w[n]\\, x[n]\\, e^{-i\\omega t_n}`
+    with :math:`t_n = t_0 + n\\,\\Delta t`; the chirp-z transform evaluates the
+    same sum on :math:`\\omega_k = \\omega_0 + k\\,\\delta\\omega`.
+    """
+    _checks.one_of("method", method, METHODS, AnalysisError)
+    t0, dt, n = time_grid(t)
+    x = _signal("x", x, n)
+    w, wname = _window(window, n)
+    xw = x * w
+    if method == "auto":
+        if omega is None:
+            method = "fft"
+        else:
+            grid = _frequencies(omega, dt)
+            method = "czt" if grid.size >= 16 and _is_uniform(grid) else "dtft"
+    if method == "fft":
+        if omega is not None:
+            raise AnalysisError("method='fft' evaluates the FFT grid: leave omega unset, or use method='czt'/'dtft'")
+        n_fft = n if n_fft is None else _checks.count("n_fft", n_fft, n, AnalysisError)
+        grid = 2.0 * np.pi * np.fft.rfftfreq(n_fft, dt)
+        dft = np.fft.rfft(xw, n_fft) if not np.iscomplexobj(xw) else np.fft.fft(xw, n_fft)[: grid.size]
+    else:
+        if omega is None:
+            raise AnalysisError(f"method={method!r} needs omega, the frequencies to evaluate [rad/s]")
+        if n_fft is not None:
+            raise AnalysisError(f"n_fft applies to method='fft' only, got n_fft={n_fft!r} with method={method!r}")
+        grid = _frequencies(omega, dt)
+        if method == "czt":
+            if grid.size == 1 or not _is_uniform(grid) and grid.size > 2:
+                raise AnalysisError("method='czt' needs a uniform, increasing omega grid of >= 2 points; use 'dtft'")
+            dft = _dtft_czt(xw, dt, grid) if grid.size > 2 else _dtft_direct(xw, dt, grid)
+        else:
+            dft = _dtft_direct(xw, dt, grid)
+    if t0 != 0.0:
+        dft = dft * np.exp(-1j * grid * t0)
+    grid.setflags(write=False)
+    dft.setflags(write=False)
+    return Spectrum(grid, dft, float(w.sum()), dt, n * dt, method, wname)
+
+
+def frf(t, load, response, omega_i: float = 0.0, omega=None, *, method: str = "auto", window=None,
+        n_fft: int | None = None) -> FRF:
+    """Transfer function of the target signals, ``H(omega) = Z(omega) / F(omega)``.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform sample times [s]; the excitation starts at t = 0.
+    load : array_like, shape (n,)
+        Applied excitation ``F(t)`` as recorded [N] (or base acceleration [m/s^2]).
+    response : array_like, shape (n,)
+        Recorded response ``x(t)`` [m].
+    omega_i : float
+        Decay exponent of the excitation [rad/s]; both signals are multiplied
+        by ``e^{omega_i t}``.  0 gives the ordinary FRF.
+    omega : array_like, shape (n_freq,), optional
+        Frequencies [rad/s]; default the FFT grid.
+    method, window, n_fft
+        As in :func:`spectrum`.
+
+    Returns
+    -------
+    FRF
+
+    Raises
+    ------
+    AnalysisError
+        If the load spectrum vanishes at a requested frequency.
+
+    Notes
+    -----
+    Eqs. 4-2 to 4-4 (with eq. 4-4 read as :math:`\\beta = |Z/F_a|`):
+
+    .. math:: H(\\omega) = \\frac{\\sum_n w_n e^{\\Omega t_n} x_n e^{-i\\omega t_n}}
+                               {\\sum_n w_n e^{\\Omega t_n} F_n e^{-i\\omega t_n}}.
+    """
+    omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
+    time_grid(t)
+    z = target_signal(t, response, omega_i)
+    f = target_signal(t, load, omega_i)
+    Z = spectrum(t, z, omega, method=method, window=window, n_fft=n_fft)
+    F = spectrum(t, f, omega, method=method, window=window, n_fft=n_fft)
+    if np.any(F.dft == 0):
+        bad = Z.omega[np.argmax(F.dft == 0)]
+        raise AnalysisError(f"the load spectrum is exactly zero at omega = {bad:.6g} rad/s: H is undefined there")
+    H = Z.dft / F.dft
+    H.setflags(write=False)
+    return FRF(Z.omega, H, Z, F, omega_i, Z.record_length, Z.method, Z.window)
+
+
+def drive_amplitude(t, signal, omega0, *, window=None, bin: str = "exact") -> np.ndarray:
+    """Amplitude of ``signal`` at the driving frequency (the paper's per-omega0 sweep value).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform sample times [s].
+    signal : array_like, shape (n,)
+        A target signal ``z(t)`` [m].
+    omega0 : float or array_like, shape (n_freq,)
+        Driving frequencies [rad/s].
+    window : optional
+        As in :func:`spectrum`.
+    bin : {"exact", "nearest"}
+        ``"exact"`` evaluates the DTFT at ``omega0`` itself; ``"nearest"``
+        reads the nearest FFT bin ``2 pi k / T`` (what an FFT of the record
+        gives; off-bin frequencies lose up to 36 % to scalloping).
+
+    Returns
+    -------
+    ndarray, shape (n_freq,)
+        ``2 |X(omega0)| / sum(w)`` (signal units).  Divided by the force
+        amplitude F0 this is the magnification factor beta of eq. 3-3.
+    """
+    _checks.one_of("bin", bin, ("exact", "nearest"), AnalysisError)
+    _, dt, n = time_grid(t)
+    w0 = _frequencies(omega0, dt)
+    if bin == "nearest":
+        df = 2 * np.pi / (n * dt)
+        w0 = np.round(w0 / df) * df
+    return spectrum(t, signal, w0, method="dtft", window=window).amplitude

@@ -1,0 +1,656 @@
+"""Fast Q_eff sweeps over the decay exponent, the drive frequency and the record length.
+
+The paper's sweep (section 2.3) drives a system with
+``F0 e^{-omega_i t} sin(omega0 t)`` from rest for each pair (omega_i, omega0),
+integrates for T = 20 s at dt = 1e-4 s, forms ``z = e^{omega_i t} x`` and reads
+the amplitude of z at omega0: 51 x 1901 runs of 2e5 steps, ~2e10 steps.  Here
+every run is evaluated in closed form instead, exactly (to round-off) for the
+sampled response of the continuous system:
+
+1. the state-space eigenvalues ``lambda_k`` and residues ``r_k`` (output row
+   times right eigenvector times left eigenvector times input) give the
+   zero-state response to an exponential load as a sum of exponentials;
+2. the samples of an exponential are a geometric sequence, so the DTFT of the
+   record is a geometric series in closed form;
+3. both are vectorised over the omega0 grid.
+
+The cost is O(n_omega0 x n_modes) per omega_i, independent of T and dt.  Near
+each peak the curve is re-evaluated on a fine grid (``refine``) so that the
+half-power edges are not interpolated across coarse steps.
+
+Valid for any :class:`~febeam.system.LinearSystem` of modest size (dense
+state-space eigendecomposition) with a force on a DOF (or any load vector)
+and the displacement of a DOF (or any output row) as the response; the
+eigenvectors must be complete (no defective eigenvalues: rigid-body modes are
+rejected).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+
+from . import _checks
+from .errors import AnalysisError
+from .progress import track
+from .qeff import METHODS as QEFF_METHODS
+from .qeff import QeffResult, ResolutionWarning, estimate
+from .system import LinearSystem
+
+_EXP_LIMIT = 700.0
+_DEGENERATE = 1e-3  # |sigma - lambda| T below which the divided difference is summed directly
+_DENSE_LIMIT = 400  # DOFs
+
+
+# ------------------------------------------------------------------ model
+@dataclass(frozen=True, eq=False)
+class ExponentialModel:
+    """Zero-state response of one output to one load as a sum of exponentials.
+
+    Attributes
+    ----------
+    lam : ndarray, complex, shape (2 n_dof,)
+        State-space eigenvalues s_k = -omega_i*_k +- i omega_r*_k [rad/s].
+    residue : ndarray, complex, shape (2 n_dof,)
+        Residues r_k [m/(N s)]: the impulse response is ``sum_k r_k e^{s_k t}``.
+    force_dof, output_dof : str
+        Load and output description.
+    system_name : str
+        Name of the system.
+    """
+
+    lam: np.ndarray
+    residue: np.ndarray
+    force_dof: str
+    output_dof: str
+    system_name: str
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Oscillating poles ``omega_r* + i omega_i*`` (paper convention), ascending omega_r* [rad/s]."""
+        s = self.lam[self.lam.imag > 0]
+        s = s[np.argsort(s.imag)]
+        return s.imag - 1j * s.real
+
+    def transfer(self, s) -> np.ndarray:
+        """Transfer function ``H(s) = sum_k r_k / (s - s_k)`` [m/N] at Laplace variable s [rad/s]."""
+        s = np.asarray(s, dtype=complex)
+        return np.sum(self.residue / (s[..., None] - self.lam), axis=-1)
+
+    def __repr__(self) -> str:
+        p = ", ".join(f"{v.real:.6g}+{v.imag:.4g}i" for v in self.poles[:4])
+        return f"ExponentialModel({self.system_name!r}, force {self.force_dof}, output {self.output_dof}, poles [{p}])"
+
+
+def _vector(system: LinearSystem, spec, what: str) -> tuple[np.ndarray, str]:
+    n = system.n_dof
+    if isinstance(spec, str):
+        v = np.zeros(n)
+        v[system.dof(spec)] = 1.0
+        return v, spec
+    if isinstance(spec, (int, np.integer)) and not isinstance(spec, bool):
+        if not 0 <= spec < n:
+            raise AnalysisError(f"{what} index must be in 0..{n - 1}, got {spec}")
+        v = np.zeros(n)
+        v[int(spec)] = 1.0
+        return v, system.dof_labels[int(spec)]
+    v = np.asarray(spec, dtype=float)
+    if v.shape != (n,) or not np.all(np.isfinite(v)):
+        raise AnalysisError(f"{what} must be a DOF label, a DOF index or a finite vector of shape ({n},), got {spec!r}")
+    return v, f"vector {what}"
+
+
+def exponential_model(system: LinearSystem, force, output) -> ExponentialModel:
+    """Eigenvalues and residues of the load-to-output response of ``system``.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        Any damped (or undamped) system with at most 400 DOFs.
+    force : str, int or array_like, shape (n_dof,)
+        DOF label or index where a unit force acts, or a load vector [-].
+    output : str, int or array_like, shape (n_dof,)
+        DOF label or index whose displacement is the response, or an output row.
+
+    Returns
+    -------
+    ExponentialModel
+
+    Raises
+    ------
+    AnalysisError
+        Too many DOFs, or an (almost) defective eigenproblem, e.g. rigid-body
+        modes (a double eigenvalue at 0).
+
+    Notes
+    -----
+    With :math:`y = (x, \\dot x)`, :math:`\\dot y = A y + B u`,
+    :math:`A = \\begin{bmatrix}0 & I\\\\ -M^{-1}K & -M^{-1}C\\end{bmatrix}`,
+    :math:`B = (0, M^{-1} b)` and :math:`A = V \\Lambda V^{-1}`:
+    :math:`r_k = (c V)_k (V^{-1} B)_k`.
+    """
+    if not isinstance(system, LinearSystem):
+        raise AnalysisError(f"system must be a LinearSystem, got {type(system).__name__}")
+    n = system.n_dof
+    if n > _DENSE_LIMIT:
+        raise AnalysisError(f"the closed-form sweep uses a dense eigendecomposition: at most {_DENSE_LIMIT} DOFs, "
+                            f"got {n}; use a coarser mesh")
+    b, fname = _vector(system, force, "force")
+    c, oname = _vector(system, output, "output")
+    M, K, C = system.dense("M"), system.dense("K"), system.dense("C")
+    Minv_K = np.linalg.solve(M, K)
+    Minv_C = np.linalg.solve(M, C)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
+    B = np.concatenate([np.zeros(n), np.linalg.solve(M, b)])
+    lam, V = sla.eig(A)
+    cond = np.linalg.cond(V)
+    if not np.isfinite(cond) or cond > 1e10:
+        raise AnalysisError(
+            f"the state-space eigenvectors of {system.name!r} are (nearly) dependent (condition number {cond:.3g}): "
+            "a defective eigenvalue such as a rigid-body mode; the closed-form sweep needs distinct poles"
+        )
+    WB = np.linalg.solve(V, B.astype(complex))
+    residue = (c @ V[:n, :]) * WB
+    lam.setflags(write=False)
+    residue.setflags(write=False)
+    return ExponentialModel(lam, residue, fname, oname, system.name)
+
+
+# ------------------------------------------------------------- closed forms
+def _geometric(q: np.ndarray, n: int) -> np.ndarray:
+    """sum_{m=0}^{n-1} e^{q m}, with Im q wrapped to (-pi, pi] (exact for the samples)."""
+    q = q.real + 1j * (np.angle(np.exp(1j * q.imag)))
+    out = np.full(q.shape, float(n), dtype=complex)
+    nz = q != 0
+    out[nz] = np.expm1(n * q[nz]) / np.expm1(q[nz])
+    return out
+
+
+def _record(duration, dt) -> tuple[float, float, int]:
+    duration = _checks.positive("duration", duration, AnalysisError)
+    dt = _checks.positive("dt", dt, AnalysisError)
+    n = int(round(duration / dt))
+    if n < 2 or abs(n * dt - duration) > 1e-6 * dt:
+        raise AnalysisError(f"duration must be a whole number (>= 2) of time steps dt = {dt:g} s, got {duration:g} s")
+    return duration, dt, n
+
+
+def _omega_grid(name: str, values, *, minimum: float | None = None) -> np.ndarray:
+    w = np.atleast_1d(np.asarray(values, dtype=float))
+    if w.ndim != 1 or w.size == 0 or not np.all(np.isfinite(w)):
+        raise AnalysisError(f"{name} must be a non-empty 1-D array of finite values [rad/s], got {values!r}")
+    if minimum is not None and np.any(w < minimum):
+        raise AnalysisError(f"{name} must be >= {minimum} rad/s, got min {w.min():g}")
+    return w
+
+
+def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration: float, dt: float,
+                   bin: str = "exact") -> np.ndarray:
+    """Complex amplitude of ``z = e^{omega_i t} x`` at each drive frequency, per unit force.
+
+    Parameters
+    ----------
+    model : ExponentialModel
+        From :func:`exponential_model`.
+    omega_i : float
+        Decay exponent of the load ``e^{-omega_i t} sin(omega0 t)`` [rad/s].
+    omega0 : array_like, shape (n_freq,)
+        Drive frequencies [rad/s], 0 < omega0 < pi/dt.
+    duration : float
+        Record length T [s], a whole number of steps.
+    dt : float
+        Sampling interval [s]; samples at t = 0, dt, ..., T - dt.
+    bin : {"exact", "nearest"}
+        Read the DTFT at omega0 itself, or at the nearest FFT bin 2 pi k / T.
+
+    Returns
+    -------
+    ndarray, complex, shape (n_freq,)
+        ``2 Z(omega0) / N`` [m/N]: its modulus is the magnification factor
+        beta = Z / F0 of eq. 3-3 for the sampled record.
+
+    Notes
+    -----
+    With :math:`\\sigma_\\pm = -\\omega_i \\pm i\\omega_0` the load is
+    :math:`(e^{\\sigma_+ t} - e^{\\sigma_- t})/(2i)`, the response
+    :math:`x(t) = \\sum_k r_k \\sum_\\pm \\pm\\frac{e^{\\sigma_\\pm t} - e^{s_k t}}{2i(\\sigma_\\pm - s_k)}`,
+    and with :math:`G(q) = \\sum_{n=0}^{N-1} e^{q n \\Delta t} = \\frac{e^{qN\\Delta t}-1}{e^{q\\Delta t}-1}`
+
+    .. math:: Z(\\nu) = \\sum_n z_n e^{-i\\nu t_n} = \\sum_k \\sum_\\pm \\frac{\\pm r_k}{2i}
+              \\frac{G(\\sigma_\\pm + \\omega_i - i\\nu) - G(s_k + \\omega_i - i\\nu)}{\\sigma_\\pm - s_k}.
+
+    When :math:`|\\sigma_\\pm - s_k|\\,T < 10^{-3}` (drive at a pole) the
+    divided difference is summed directly over the samples.
+    """
+    omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
+    duration, dt, n = _record(duration, dt)
+    _checks.one_of("bin", bin, ("exact", "nearest"), AnalysisError)
+    w0 = _omega_grid("omega0", omega0, minimum=0.0)
+    if w0.max() >= math.pi / dt:
+        raise AnalysisError(f"omega0 must stay below the Nyquist frequency pi/dt = {math.pi / dt:.6g} rad/s, "
+                            f"got {w0.max():.6g}")
+    growth = float(np.max(model.lam.real)) + omega_i
+    if growth * duration > _EXP_LIMIT:
+        raise AnalysisError(
+            f"z = e^(omega_i t) x grows as e^({growth:.4g} t) and overflows within T = {duration:g} s; "
+            f"use omega_i <= {(_EXP_LIMIT / duration) - float(np.max(model.lam.real)):.4g} rad/s or a shorter record"
+        )
+    nu = w0 if bin == "exact" else np.round(w0 * n * dt / (2 * math.pi)) * (2 * math.pi / (n * dt))
+    lam = model.lam[None, :]
+    Gk = _geometric((lam + omega_i - 1j * nu[:, None]) * dt, n)  # (n_freq, n_modes)
+    total = np.zeros(w0.size, dtype=complex)
+    t = None
+    for sign in (1.0, -1.0):
+        sig = (-omega_i + sign * 1j * w0)[:, None]
+        Gs = _geometric((sign * 1j * w0 - 1j * nu)[:, None] * dt, n)
+        d = sig - lam
+        degenerate = np.abs(d) * duration < _DEGENERATE
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dd = (Gs - Gk) / d
+        if np.any(degenerate):
+            if t is None:
+                t = dt * np.arange(n)
+            for i, k in zip(*np.nonzero(degenerate)):
+                y = d[i, k] * t
+                phi1 = np.ones_like(y)
+                nzy = y != 0
+                phi1[nzy] = np.expm1(y[nzy]) / y[nzy]
+                dd[i, k] = np.sum(np.exp((model.lam[k] + omega_i - 1j * nu[i]) * t) * t * phi1)
+        total += sign * (dd @ model.residue) / 2j
+    return 2.0 * total / n
+
+
+def complex_frequency_response(model: ExponentialModel, omega_i: float, omega0: float, t) -> np.ndarray:
+    """Exact response ``x(t)`` to a unit load ``e^{-omega_i t} sin(omega0 t)`` from rest.
+
+    Parameters
+    ----------
+    model : ExponentialModel
+        From :func:`exponential_model`.
+    omega_i : float
+        Decay exponent [rad/s].
+    omega0 : float
+        Oscillating part of the complex frequency [rad/s].
+    t : array_like, shape (n,)
+        Times [s], >= 0.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        Displacement of the output [m per N of load amplitude].
+
+    Notes
+    -----
+    :math:`x(t) = \\sum_k r_k \\sum_\\pm \\frac{\\pm 1}{2i}\\, t\\, e^{s_k t}
+    \\varphi_1((\\sigma_\\pm - s_k)t)`, :math:`\\varphi_1(y) = (e^y - 1)/y`,
+    which stays exact when the drive sits on a pole.
+    """
+    omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
+    omega0 = _checks.non_negative("omega0", omega0, AnalysisError)
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
+        raise AnalysisError("t must be a 1-D array of finite times >= 0 [s]")
+    x = np.zeros(t.size, dtype=complex)
+    for sign in (1.0, -1.0):
+        d = (-omega_i + sign * 1j * omega0) - model.lam  # (n_modes,)
+        y = np.outer(t, d)
+        phi1 = np.ones_like(y)
+        nz = y != 0
+        phi1[nz] = np.expm1(y[nz]) / y[nz]
+        x += sign * ((t[:, None] * np.exp(np.outer(t, model.lam)) * phi1) @ model.residue) / 2j
+    return x.real
+
+
+# ------------------------------------------------------------------ sweeps
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """Amplitude curves and Q_eff over a grid of decay exponents and drive frequencies.
+
+    Attributes
+    ----------
+    omega_i : ndarray, shape (n_i,)
+        Decay exponents [rad/s].
+    omega0 : ndarray, shape (n_0,)
+        Drive frequencies [rad/s].
+    response : ndarray, complex, shape (n_i, n_0)
+        Complex amplitude of z at omega0 per unit force [m/N]; ``|response|``
+        is beta of eq. 3-3.
+    windows : tuple of (float, float)
+        omega0 window of each mode analysed [rad/s].
+    modes : tuple of int or None
+        Mode number (1-based, ascending omega_r*) of each window.
+    poles : ndarray, complex, shape (n_windows,)
+        Pole omega_r* + i omega_i* of each window's mode (nan if none) [rad/s].
+    qeff : tuple of tuple of QeffResult or None, shape (n_i, n_windows)
+        Q_eff of each curve and window; None where it failed (see ``errors``).
+    errors : tuple of str
+        One message per failed (omega_i, window).
+    duration, dt : float
+        Record length and sampling interval [s].
+    method : str
+        Q_eff estimator.
+    refined : bool
+        Whether Q_eff was read from a fine grid around each peak.
+    bin : str
+        ``"exact"`` or ``"nearest"`` (FFT bin) reading of the DTFT.
+    force_dof, output_dof, system_name : str
+        What was driven and observed.
+    """
+
+    omega_i: np.ndarray
+    omega0: np.ndarray
+    response: np.ndarray
+    windows: tuple
+    modes: tuple
+    poles: np.ndarray
+    qeff: tuple
+    errors: tuple
+    duration: float
+    dt: float
+    method: str
+    refined: bool
+    bin: str
+    force_dof: str
+    output_dof: str
+    system_name: str
+    meta: dict = field(default_factory=dict, compare=False)
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """beta = |Z| / F0 [m/N], shape (n_i, n_0)."""
+        return np.abs(self.response)
+
+    @property
+    def normalized(self) -> np.ndarray:
+        """Each curve divided by its maximum, shape (n_i, n_0) (the paper's figures)."""
+        a = self.amplitude
+        return a / a.max(axis=1, keepdims=True)
+
+    def _field(self, name: str) -> np.ndarray:
+        return np.array([[getattr(r, name) if r is not None else np.nan for r in row] for row in self.qeff], dtype=float)
+
+    @property
+    def q_eff(self) -> np.ndarray:
+        """Q_eff, shape (n_i, n_windows); nan where it failed."""
+        return self._field("q_eff")
+
+    @property
+    def omega_peak(self) -> np.ndarray:
+        """Peak frequencies [rad/s], shape (n_i, n_windows)."""
+        return self._field("omega_peak")
+
+    @property
+    def bandwidth(self) -> np.ndarray:
+        """Half-power bandwidths [rad/s], shape (n_i, n_windows)."""
+        return self._field("bandwidth")
+
+    def best(self, window: int = 0) -> tuple[float, float]:
+        """``(omega_i, Q_eff)`` at the largest Q_eff of ``window`` on the omega_i grid."""
+        q = self.q_eff[:, window]
+        if np.all(np.isnan(q)):
+            raise AnalysisError(f"no Q_eff was obtained in window {window}")
+        j = int(np.nanargmax(q))
+        return float(self.omega_i[j]), float(q[j])
+
+    def rows(self) -> list[dict]:
+        """One dict per (omega_i, window): omega_i, mode, q_eff, omega_peak, bandwidth, band edges, resolved."""
+        out = []
+        for i, wi in enumerate(self.omega_i):
+            for j, mode in enumerate(self.modes):
+                r = self.qeff[i][j]
+                out.append({
+                    "omega_i": float(wi), "mode": mode,
+                    "q_eff": None if r is None else r.q_eff,
+                    "omega_peak": None if r is None else r.omega_peak,
+                    "bandwidth": None if r is None else r.bandwidth,
+                    "omega_low": None if r is None else r.omega_low,
+                    "omega_high": None if r is None else r.omega_high,
+                    "resolved": None if r is None else r.resolved,
+                })
+        return out
+
+    def __repr__(self) -> str:
+        q = self.q_eff
+        best = []
+        for j, m in enumerate(self.modes):
+            if np.all(np.isnan(q[:, j])):
+                continue
+            k = int(np.nanargmax(q[:, j]))
+            best.append(f"mode {m}: max Q_eff {q[k, j]:.4g} at omega_i={self.omega_i[k]:.4g}")
+        fail = f", {len(self.errors)} failed" if self.errors else ""
+        return (f"SweepResult({self.system_name!r}, {self.omega_i.size} omega_i x {self.omega0.size} omega0, "
+                f"T={self.duration:g} s, dt={self.dt:g} s; {'; '.join(best)}{fail})")
+
+
+def _windows(model: ExponentialModel, w0: np.ndarray, windows):
+    poles = model.poles
+    if windows is None:
+        k = int(np.argmin(np.abs(poles.real - 0.5 * (w0[0] + w0[-1])))) if poles.size else -1
+        return ((float(w0[0]), float(w0[-1])),), ((k + 1) if k >= 0 else None,), np.array([poles[k] if k >= 0 else np.nan])
+    if isinstance(windows, str):
+        _checks.one_of("windows", windows, ("auto",), AnalysisError)
+        inside = [j for j, p in enumerate(poles) if w0[0] < p.real < w0[-1]]
+        if not inside:
+            return _windows(model, w0, None)
+        edges = [float(w0[0])]
+        edges += [0.5 * (poles[a].real + poles[b].real) for a, b in zip(inside[:-1], inside[1:])]
+        edges.append(float(w0[-1]))
+        return (tuple(zip(edges[:-1], edges[1:])), tuple(j + 1 for j in inside), poles[inside])
+    out = []
+    for wdw in windows:
+        lo, hi = float(wdw[0]), float(wdw[1])
+        if not lo < hi:
+            raise AnalysisError(f"each window must be (low, high) with low < high [rad/s], got {wdw!r}")
+        out.append((lo, hi))
+    modes_, pls = [], []
+    for lo, hi in out:
+        mid = [j for j, p in enumerate(poles) if lo < p.real < hi]
+        j = mid[0] if mid else None
+        modes_.append(None if j is None else j + 1)
+        pls.append(poles[j] if j is not None else np.nan)
+    return tuple(out), tuple(modes_), np.array(pls, dtype=complex)
+
+
+def _window_qeff(model, wi, w0, resp, window, *, duration, dt, method, refine, n_refine, bin):
+    lo, hi = window
+    keep = (w0 >= lo) & (w0 <= hi)
+    w, a = w0[keep], np.abs(resp[keep])
+    with warnings.catch_warnings():
+        if refine:
+            warnings.simplefilter("ignore", ResolutionWarning)
+        coarse = estimate(w, a, "half-power", record_length=duration)
+    if not refine:
+        return coarse if method == "half-power" else estimate(w, a, method, record_length=duration)
+    left = w[w <= coarse.omega_low]
+    right = w[w >= coarse.omega_high]
+    wl = left[-1] if left.size else w[0]
+    wh = right[0] if right.size else w[-1]
+    # two coarse steps beyond the bracketing samples keep the fine grid's own edges inside the data
+    step = coarse.grid_step
+    fine = np.linspace(max(wl - 2 * step, w[0]), min(wh + 2 * step, w[-1]), n_refine)
+    af = np.abs(drive_response(model, wi, fine, duration=duration, dt=dt, bin=bin))
+    return estimate(fine, af, method, record_length=duration)
+
+
+def sweep(system: LinearSystem, omega_i, omega0, *, duration: float, dt: float, force, output,
+          windows="auto", method: str = "half-power", refine: bool = True, n_refine: int = 401,
+          bin: str = "exact", on_error: str = "warn", progress: bool | None = None) -> SweepResult:
+    """Q_eff as a function of the decay exponent over a grid of drive frequencies.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The structure (at most 400 DOFs, no rigid-body modes).
+    omega_i : array_like, shape (n_i,)
+        Decay exponents [rad/s] (the paper: 0 to 10 in steps of 0.2).
+    omega0 : array_like, shape (n_0,)
+        Increasing drive frequencies [rad/s] (the paper: 10 to 200 in steps of 0.1).
+    duration : float
+        Record length T [s], a whole number of steps (the paper: 20 s).
+    dt : float
+        Sampling interval [s] (the paper: 1e-4 s).
+    force, output : str, int or array_like
+        Driven DOF (label, index or load vector) and observed DOF.
+    windows : "auto", None or sequence of (float, float)
+        omega0 windows in which one Q_eff each is measured [rad/s]: ``"auto"``
+        splits the grid half-way between the damped frequencies of the modes
+        inside it (one window per mode, as Figs. 2-4 and 2-5); ``None`` takes
+        the whole grid as one window.
+    method : {"half-power", "parametric"}
+        Q_eff estimator (:mod:`febeam.qeff`).
+    refine : bool
+        Re-evaluate each curve on ``n_refine`` points between the coarse samples
+        that bracket its half-power band (the closed form makes this cheap), so
+        that Q_eff is not limited by the omega0 step.  False: read Q_eff off
+        the omega0 grid as given (as the paper did).
+    n_refine : int
+        Points of the fine grid.
+    bin : {"exact", "nearest"}
+        DTFT at omega0 itself or at the nearest FFT bin (the paper's FFT reading).
+    on_error : {"warn", "raise"}
+        A curve whose Q_eff cannot be measured (band edge off the grid, ...):
+        warn and record the message in ``errors`` (Q_eff nan), or raise.
+    progress : bool, optional
+        Show a progress bar (default: when stderr is a terminal).
+
+    Returns
+    -------
+    SweepResult
+
+    Notes
+    -----
+    Each curve is :math:`\\beta(\\omega_0) = |Z(\\omega_0)| / F_0` (eq. 3-3) of the
+    sampled record of :math:`z = e^{\\omega_i t} x` (eq. 2-9), evaluated in
+    closed form by :func:`drive_response`.
+    """
+    _checks.one_of("method", method, QEFF_METHODS, AnalysisError)
+    _checks.one_of("on_error", on_error, ("warn", "raise"), AnalysisError)
+    n_refine = _checks.count("n_refine", n_refine, 11, AnalysisError)
+    wi_grid = _omega_grid("omega_i", omega_i)
+    w0 = _omega_grid("omega0", omega0, minimum=0.0)
+    if w0.size < 3 or np.any(np.diff(w0) <= 0):
+        raise AnalysisError("omega0 must be a strictly increasing grid of at least 3 frequencies [rad/s]")
+    duration, dt, _ = _record(duration, dt)
+    model = exponential_model(system, force, output)
+    wins, mode_ids, pls = _windows(model, w0, windows)
+    responses, results, errors = [], [], []
+    for wi in track(wi_grid, desc="Q_eff sweep", show=progress):
+        resp = drive_response(model, float(wi), w0, duration=duration, dt=dt, bin=bin)
+        responses.append(resp)
+        row = []
+        for win, mode in zip(wins, mode_ids):
+            try:
+                row.append(_window_qeff(model, float(wi), w0, resp, win, duration=duration, dt=dt, method=method,
+                                        refine=refine, n_refine=n_refine, bin=bin))
+            except AnalysisError as exc:
+                if on_error == "raise":
+                    raise
+                msg = f"omega_i = {wi:g} rad/s, mode {mode}: {exc}"
+                warnings.warn(msg, RuntimeWarning, stacklevel=2)
+                errors.append(msg)
+                row.append(None)
+        results.append(tuple(row))
+    response = np.array(responses)
+    response.setflags(write=False)
+    wi_grid.setflags(write=False)
+    w0.setflags(write=False)
+    return SweepResult(wi_grid, w0, response, wins, mode_ids, pls, tuple(results), tuple(errors), duration, dt,
+                       method, bool(refine), bin, model.force_dof, model.output_dof, system.name)
+
+
+@dataclass(frozen=True, eq=False)
+class RecordSweepResult:
+    """Q_eff against the record length at fixed decay exponents.
+
+    Attributes
+    ----------
+    durations : ndarray, shape (n_T,)
+        Record lengths T [s].
+    omega_i : ndarray, shape (n_i,)
+        Decay exponents [rad/s].
+    sweeps : tuple of SweepResult, length n_T
+        The sweep at each record length.
+    """
+
+    durations: np.ndarray
+    omega_i: np.ndarray
+    sweeps: tuple
+
+    @property
+    def q_eff(self) -> np.ndarray:
+        """Q_eff, shape (n_T, n_i, n_windows)."""
+        return np.array([s.q_eff for s in self.sweeps])
+
+    @property
+    def omega_peak(self) -> np.ndarray:
+        """Peak frequencies [rad/s], shape (n_T, n_i, n_windows)."""
+        return np.array([s.omega_peak for s in self.sweeps])
+
+    def __repr__(self) -> str:
+        return (f"RecordSweepResult(T={self.durations.min():g}..{self.durations.max():g} s ({self.durations.size}), "
+                f"omega_i={list(np.round(self.omega_i, 6))} rad/s)")
+
+
+def record_length_sweep(system: LinearSystem, omega_i, durations, omega0, *, dt: float, force, output,
+                        progress: bool | None = None, **kwargs) -> RecordSweepResult:
+    """Q_eff as a function of the record length T (Fig. 2-7).
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The structure.
+    omega_i : float or array_like, shape (n_i,)
+        Decay exponents [rad/s], typically the optimal omega_i*.
+    durations : array_like, shape (n_T,)
+        Record lengths [s] (the paper: 10 to 100 s), each a whole number of steps.
+    omega0 : array_like, shape (n_0,)
+        Drive frequencies [rad/s].
+    dt : float
+        Sampling interval [s].
+    force, output
+        As in :func:`sweep`.
+    progress : bool, optional
+        Progress bar over the record lengths.
+    **kwargs
+        Passed to :func:`sweep` (``windows``, ``method``, ``refine``, ...).
+
+    Returns
+    -------
+    RecordSweepResult
+    """
+    Ts = np.atleast_1d(np.asarray(durations, dtype=float))
+    if Ts.ndim != 1 or Ts.size == 0:
+        raise AnalysisError(f"durations must be a non-empty 1-D array of record lengths [s], got {durations!r}")
+    wi = _omega_grid("omega_i", omega_i)
+    sweeps = tuple(sweep(system, wi, omega0, duration=float(T), dt=dt, force=force, output=output,
+                         progress=False, **kwargs)
+                   for T in track(Ts, desc="record-length sweep", show=progress))
+    Ts.setflags(write=False)
+    return RecordSweepResult(Ts, wi, sweeps)
+
+
+def grid(start: float, stop: float, step: float) -> np.ndarray:
+    """``start, start + step, ..., stop`` inclusive (rounded to the step) [rad/s].
+
+    Parameters
+    ----------
+    start, stop : float
+        First and last values.
+    step : float
+        Spacing, > 0.
+
+    Returns
+    -------
+    ndarray
+    """
+    start = _checks.finite("start", start, AnalysisError)
+    stop = _checks.finite("stop", stop, AnalysisError)
+    step = _checks.positive("step", step, AnalysisError)
+    if stop < start:
+        raise AnalysisError(f"stop must be >= start, got start={start:g}, stop={stop:g}")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    return start + step * np.arange(n)
