@@ -175,7 +175,7 @@ def _grid_step(w: np.ndarray, k: int) -> float:
 
 # ----------------------------------------------------------------- estimators
 def half_power(omega, response, *, record_length: float | None = None, search=None,
-               peak: str = "parabolic", min_points: int = 3) -> QeffResult:
+               peak: str = "parabolic", min_points: int = 5) -> QeffResult:
     """Q_eff from the half-power (1/sqrt(2) amplitude) band of a sampled curve.
 
     Parameters

@@ -248,8 +248,8 @@ def qeff_finite(omega_d, duration, sigma=0.0):
     ----------
     omega_d : float
         Damped frequency of the mode, the real part omega_r* of its pole [rad/s].
-    duration : float
-        Record length T [s].
+    duration : float or array_like
+        Record length T [s] (broadcast against sigma).
     sigma : float or array_like
         ``omega_i - omega_i*`` [rad/s]; 0 at the optimal decay exponent.
 
@@ -267,7 +267,11 @@ def qeff_finite(omega_d, duration, sigma=0.0):
     the infinite-record value.
     """
     omega_d = _checks.positive("omega_d", omega_d, AnalysisError)
-    duration = _checks.positive("duration", duration, AnalysisError)
+    T = np.asarray(duration, dtype=float)
+    if not (np.all(np.isfinite(T)) and np.all(T > 0)):
+        raise AnalysisError(f"duration must be finite and > 0 [s], got {duration!r}")
     sig = np.asarray(sigma, dtype=float)
-    uh = np.vectorize(lambda v: record_half_width(float(v) * duration))(sig)
-    return omega_d * duration / (2.0 * uh)
+    if not np.all(np.isfinite(sig)):
+        raise AnalysisError(f"sigma must be finite [rad/s], got {sigma!r}")
+    uh = np.vectorize(lambda v, tt: record_half_width(float(v * tt)))(sig, T)
+    return omega_d * T / (2.0 * uh)

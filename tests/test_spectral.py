@@ -1,0 +1,100 @@
+"""Spectra and FRFs of target signals against closed-form transforms and an ODE reference."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from febeam import spectral as sp
+from febeam.errors import AnalysisError
+
+
+def test_czt_and_fft_equal_the_direct_dtft():
+    rng = np.random.default_rng(1)
+    dt = 1e-3
+    t = 0.25 + dt * np.arange(4000)
+    x = rng.standard_normal(t.size)
+    w = np.linspace(100.0, 130.0, 301)
+    direct = sp.spectrum(t, x, w, method="dtft").dft
+    assert np.abs(sp.spectrum(t, x, w, method="czt").dft - direct).max() < 1e-9 * np.abs(direct).max()
+    fft = sp.spectrum(t, x)
+    ref = sp.spectrum(t, x, fft.omega[100:140], method="dtft").dft
+    assert np.allclose(fft.dft[100:140], ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_dtft_of_exponential_is_the_geometric_series():
+    # sum_n e^{(a - i w) n dt} = (1 - q^N) / (1 - q), q = e^{(a - i w) dt}: independent closed form
+    dt, n, a = 1e-3, 5000, -0.7 + 40j
+    t = dt * np.arange(n)
+    w = np.array([35.0, 40.0, 40.013, 52.5])
+    q = np.exp((a - 1j * w) * dt)
+    exact = (1 - q**n) / (1 - q)
+    got = sp.spectrum(t, np.exp(a * t), w, method="dtft").dft
+    assert np.allclose(got, exact, rtol=1e-10)
+
+
+def test_amplitude_of_a_sinusoid_at_its_frequency():
+    dt, n = 1e-3, 20000  # T = 20 s
+    t = dt * np.arange(n)
+    for w0 in (2 * np.pi * 37 / 20, 100.05):  # on an FFT bin, and between two
+        x = 0.3 * np.sin(w0 * t + 0.4)
+        amp = sp.drive_amplitude(t, x, w0)[0]
+        assert amp == pytest.approx(0.3, rel=2.0 / (w0 * n * dt))  # leakage of the mirror frequency
+    # the nearest-bin reading loses the scalloping factor sinc(delta/2) (independent formula)
+    w0 = 2 * np.pi * 1000.5 / 20
+    x = np.sin(w0 * t)
+    nearest = sp.drive_amplitude(t, x, w0, bin="nearest")[0]
+    assert nearest == pytest.approx(2 / np.pi, rel=5e-3)
+
+
+def test_hann_window_keeps_the_amplitude_of_an_on_bin_sinusoid():
+    dt, n = 1e-3, 8000
+    t = dt * np.arange(n)
+    w0 = 2 * np.pi * 50 / (n * dt)
+    amp = sp.spectrum(t, 2.0 * np.cos(w0 * t), [w0], method="dtft", window="hann").amplitude[0]
+    assert amp == pytest.approx(2.0, rel=1e-3)
+
+
+@pytest.mark.parametrize("omega_i", [0.0, 3.0])
+def test_frf_of_a_simulated_burst_matches_the_transformed_transfer_function(omega_i):
+    m, k, c, w0, cycles, dt, T = 1.0, 1e4, 10.0, 100.0, 20, 1e-3, 8.0
+    t = dt * np.arange(int(T / dt))
+    tb = cycles * np.pi / w0
+
+    def load(tt):
+        return np.where(tt <= tb, np.exp(-omega_i * tt) * np.sin(w0 * tt / cycles) * np.sin(w0 * tt), 0.0)
+
+    opts = dict(rtol=1e-12, atol=1e-20, method="DOP853", dense_output=True)
+    s1 = solve_ivp(lambda tt, y: [y[1], (load(tt) - k * y[0] - c * y[1]) / m], (0, tb), [0, 0], **opts)
+    s2 = solve_ivp(lambda tt, y: [y[1], (-k * y[0] - c * y[1]) / m], (tb, T), s1.y[:, -1], **opts)
+    x = np.where(t <= tb, s1.sol(np.minimum(t, tb))[0], s2.sol(np.maximum(t, tb))[0])
+    om = np.linspace(90, 110, 201)
+    frf = sp.frf(t, load(t), x, omega_i, om)
+    # M z'' + (C - 2 W M) z' + (K - W C + W^2 M) z = f (REFERENCES.md, transformed equation)
+    exact = 1 / (k - omega_i * c + omega_i**2 * m - m * om**2 + 1j * om * (c - 2 * omega_i * m))
+    assert np.abs(frf.H / exact - 1).max() < 1e-5
+    assert frf.record_length == pytest.approx(T)
+
+
+def test_bad_inputs_give_clear_errors():
+    t = np.linspace(0, 1, 101)
+    x = np.sin(10 * t)
+    bad_t = t.copy()
+    bad_t[50] += 0.003
+    with pytest.raises(AnalysisError, match="uniformly sampled"):
+        sp.spectrum(bad_t, x, [10.0])
+    with pytest.raises(AnalysisError, match="increasing"):
+        sp.spectrum(t[::-1], x, [10.0])
+    with pytest.raises(AnalysisError, match="Nyquist"):
+        sp.spectrum(t, x, [400.0])
+    with pytest.raises(AnalysisError, match="leave omega unset"):
+        sp.spectrum(t, x, [10.0], method="fft")
+    with pytest.raises(AnalysisError, match="shape"):
+        sp.spectrum(t, x[:-1], [10.0])
+    with pytest.raises(AnalysisError, match="window"):
+        sp.spectrum(t, x, [10.0], window="no-such-window")
+    with pytest.raises(AnalysisError, match="NaN"):
+        sp.spectrum(t, np.full(101, np.nan), [10.0])
+    with pytest.raises(AnalysisError, match="overflows"):
+        sp.target_signal(t * 100, x, 10.0)
+    with pytest.raises(AnalysisError, match="method must be one of"):
+        sp.spectrum(t, x, [10.0], method="welch")
