@@ -86,6 +86,12 @@ class Trace:
         ``e^(omega_i t) F`` (eq. 2-10 and eq. 4-2 of the paper).
     u : ndarray, shape (n_t, n_dof), optional
         Displacement of every DOF [m, rad], for the animated structure.
+    w_nodes : ndarray, shape (n_t, n_points) or (n_frames, n_points), optional
+        Instead of ``u``: the deflection at the points of
+        :func:`~febeam.viz.shapes.node_positions` [m] (drawn straight between
+        nodes), at every time or at the times ``t[frame_index]``.
+    frame_index : ndarray of int, shape (n_frames,), optional
+        Time indices of the rows of ``w_nodes``.
     output : str
         What ``x`` is (e.g. ``"tip"`` or ``"w at x = 0.12 m"``), for legends.
     load_at, output_at : float, optional
@@ -101,6 +107,8 @@ class Trace:
     z: np.ndarray | None = None
     f: np.ndarray | None = None
     u: np.ndarray | None = None
+    w_nodes: np.ndarray | None = None
+    frame_index: np.ndarray | None = None
     output: str = "output"
     load_at: float | None = None
     output_at: float | None = None
@@ -129,6 +137,34 @@ class Trace:
             if u.ndim != 2 or u.shape[0] != len(t):
                 raise AnalysisError(f"u must have shape (n_t, n_dof) with n_t = {len(t)}, got {u.shape}")
             object.__setattr__(self, "u", u)
+        if self.w_nodes is not None:
+            w = np.asarray(self.w_nodes, dtype=float)
+            rows = len(t) if self.frame_index is None else len(self.frame_index)
+            if w.ndim != 2 or w.shape[0] != rows:
+                raise AnalysisError(f"w_nodes must have shape ({rows}, n_points), got {w.shape}")
+            object.__setattr__(self, "w_nodes", w)
+        if self.frame_index is not None:
+            fi = np.asarray(self.frame_index, dtype=np.int64)
+            if fi.ndim != 1 or (fi.size and (fi.min() < 0 or fi.max() >= len(t) or np.any(np.diff(fi) <= 0))):
+                raise AnalysisError("frame_index must be increasing time indices into t")
+            object.__setattr__(self, "frame_index", fi)
+
+    @property
+    def animated(self) -> bool:
+        """Whether the trace holds the deflection of the whole structure."""
+        return self.u is not None or self.w_nodes is not None
+
+    def deflection(self, system: LinearSystem, rows: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Positions [m] and deflection [m] of the structure at time indices ``rows``."""
+        if self.u is not None:
+            n_el = system.mesh.n_elements if system.mesh is not None else 1
+            return smooth_deflection(system, self.u[rows], per_element=max(1, math.ceil(80 / n_el)))
+        x = node_positions(system)
+        if self.w_nodes is None or self.w_nodes.shape[1] != len(x):
+            raise AnalysisError(f"w_nodes must have {len(x)} columns (the structure's nodes)")
+        if self.frame_index is not None:
+            rows = np.searchsorted(self.frame_index, rows)
+        return x, self.w_nodes[rows]
 
     @property
     def key(self) -> str:
@@ -364,6 +400,8 @@ def log_modes(rec, system: LinearSystem, modal, poles=None, *, origin: str = "/m
 
 
 def _frames(trace: Trace, max_frames: int, frame_dt: float | None) -> np.ndarray:
+    if trace.u is None and trace.frame_index is not None:
+        return trace.frame_index[:max_frames]
     n = len(trace.t)
     dt = float(np.median(np.diff(trace.t)))
     if frame_dt is not None and frame_dt > 0:
@@ -378,7 +416,7 @@ def deflection_scale(system: LinearSystem, traces: Sequence[Trace], fraction: fl
 
     Returns None when no trace holds DOF displacements (or all are zero).
     """
-    peaks = [np.max(np.abs(tr.u)) for tr in traces if tr.u is not None and tr.u.size]
+    peaks = [np.max(np.abs(tr.u if tr.u is not None else tr.w_nodes)) for tr in traces if tr.animated]
     peak = max(peaks, default=0.0)
     if not peak > 0:
         return None
@@ -435,11 +473,10 @@ def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale
         rec.log(ent_m, rr.Points3D(marks, colors=mcolors, labels=labels, radii=0.01 * span, show_labels=True),
                 static=True, strict=True)
         paths.append(ent_m)
-    if trace.u is None:
+    if not trace.animated:
         return paths, 0
     keep = _frames(trace, max_frames, frame_dt)
-    n_el = system.mesh.n_elements if system.mesh is not None else 1
-    xq, w = smooth_deflection(system, trace.u[keep], per_element=max(1, math.ceil(80 / n_el)))
+    xq, w = trace.deflection(system, keep)
     strips = np.empty((len(keep), len(xq), 3))
     strips[:, :, 0] = xq
     strips[:, :, 1] = y
@@ -597,7 +634,7 @@ def write_recording(
     """
     if len({tr.key for tr in traces}) != len(traces):
         raise AnalysisError("traces must have distinct decay exponents")
-    if any(tr.u is not None for tr in traces) and system is None:
+    if any(tr.animated for tr in traces) and system is None:
         raise AnalysisError("system is needed to draw the deflection of traces that hold u")
     if modal is not None and system is None:
         raise AnalysisError("system is needed to draw the mode shapes")

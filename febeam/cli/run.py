@@ -1,0 +1,144 @@
+"""``febeam run MODEL``: the model file's experiment, end to end.
+
+Loads (and calibrates) the model, prints its modes and complex poles,
+simulates the tone burst at omega_i = 0, at omega_i* of the target mode and at
+any further omega_i, estimates Q_eff of each, and writes figures, a Rerun
+recording, the time series and a JSON summary into an output folder
+(default ``febeam-out/<model name>``).  Every file is written under a
+temporary name and renamed; an existing, non-empty folder is refused unless
+``--force`` is given.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..atomic import atomic_path, write_text
+from ..errors import FebeamError
+from ._common import _clean, add_json_arg, add_model_arg, format_table, load
+
+HELP = "run the model's tone-burst experiment: modes, poles, Q_eff per omega_i, figures, .rrd, JSON"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    add_model_arg(parser)
+    parser.add_argument("--out", metavar="DIR", help="output folder (default: febeam-out/<model name>)")
+    parser.add_argument("--force", action="store_true", help="write into an existing, non-empty output folder")
+    parser.add_argument("--omega-i", metavar="RAD_S", type=float, action="append", default=[],
+                        help="a further decay exponent to run [rad/s] (repeatable)")
+    parser.add_argument("--duration", metavar="S", type=float, help="record length [s] (default: the model file's)")
+    parser.add_argument("--dt", metavar="S", type=float, help="sampling interval [s] (default: the model file's)")
+    parser.add_argument("--modes", metavar="N", type=int, help="number of modes to report (default 6)")
+    parser.add_argument("--rerun", metavar="PATH", help="write the Rerun recording here (default: DIR/run.rrd)")
+    parser.add_argument("--no-rerun", action="store_true", help="do not write a Rerun recording")
+    parser.add_argument("--spawn", action="store_true",
+                        help="also open a Rerun viewer, when a display and the 'rerun' executable are available")
+    parser.add_argument("--no-figures", action="store_true", help="do not draw the PNG figures")
+    add_json_arg(parser)
+
+
+def _check_folder(folder: Path, force: bool) -> None:
+    if folder.exists() and not folder.is_dir():
+        raise FebeamError(f"output folder {folder} exists and is not a folder")
+    if folder.is_dir() and any(folder.iterdir()) and not force:
+        raise FebeamError(f"output folder {folder} already exists and is not empty; "
+                          "pass --force to overwrite its files, or choose another with --out")
+
+
+def _write_timeseries(run, path: Path) -> Path:
+    arrays = {"t": run.simulations[0].t}
+    for s in run.simulations:
+        key = f"{s.omega_i:.6g}".replace(".", "_")
+        arrays[f"x_omega_i_{key}"] = s.x
+        arrays[f"z_omega_i_{key}"] = s.z
+        arrays[f"F_omega_i_{key}"] = s.load
+        arrays[f"f_omega_i_{key}"] = s.f
+        arrays[f"frf_omega_omega_i_{key}"] = s.omega
+        arrays[f"frf_H_omega_i_{key}"] = s.H
+    with atomic_path(path, suffix=".npz") as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, **arrays)
+    return path
+
+
+def _summary(run, model, files: dict) -> dict:
+    pol = run.poles
+    return {
+        "model": run.model_name,
+        "description": getattr(model, "description", ""),
+        "system": repr(run.system),
+        "excitation": run.excitation,
+        "target_mode": run.target_mode,
+        "omega_i_star": run.omega_i_star,
+        "omega_r_star": run.omega_r_star,
+        "modes": [{"mode": j + 1, "omega_n": run.modal.omega[j], "frequency_hz": run.modal.omega[j] / (2 * np.pi)}
+                  for j in range(run.modal.n_modes)],
+        "poles": [pol.mode(j + 1) for j in range(pol.n_modes)],
+        "qeff": [dict(row, detail=None if s.qeff is None else s.qeff.as_dict())
+                 for row, s in zip(run.table(), run.simulations)],
+        "notes": list(run.notes),
+        "files": {k: str(v) for k, v in files.items()},
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..experiment import run_experiment
+
+    model = load(args)
+    folder = Path(args.out) if args.out else Path("febeam-out") / model.name
+    _check_folder(folder, args.force)
+    out = sys.stderr if args.json else sys.stdout
+    for line in model.report():
+        print(line, file=out)
+    result = run_experiment(model, omega_i=args.omega_i, duration=args.duration, dt=args.dt, n_modes=args.modes)
+
+    pol = result.poles
+    rows = [(j + 1, result.modal.omega[j + result.modal.n_rigid], pol.zeta[j], pol.omega_r[j], pol.omega_i[j])
+            for j in range(pol.n_modes)]
+    print("\nmodes and complex poles omega* = omega_r* + i omega_i*", file=out)
+    print(format_table(("mode", "omega_n [rad/s]", "zeta", "omega_r* [rad/s]", "omega_i* [rad/s]"), rows,
+                       ("{}", "{:.6g}", "{:.5g}", "{:.6g}", "{:.5g}")), file=out)
+
+    folder.mkdir(parents=True, exist_ok=True)
+    files: dict[str, Path] = {}
+    if not args.no_figures:
+        from ..viz.run_report import run_figures
+
+        files.update(run_figures(result, folder))
+    if not args.no_rerun:
+        from ..viz.run_report import record_run
+
+        info = record_run(result, Path(args.rerun) if args.rerun else folder / "run.rrd", spawn=args.spawn,
+                          model_lines=model.report())
+        files["rerun"] = info.path
+        if args.spawn and not info.spawned:
+            print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
+    if result.system.mesh is not None:
+        from ..viz.export import write_modes_vtu
+
+        files["modes_vtu"] = write_modes_vtu(result.system, result.modal, folder / "modes.vtu")
+    files["timeseries"] = _write_timeseries(result, folder / "timeseries.npz")
+    summary = _summary(result, model, files)
+    files["summary"] = folder / "summary.json"
+    summary["files"]["summary"] = str(files["summary"])
+    write_text(files["summary"], json.dumps(_clean(summary), indent=2) + "\n")
+
+    table = [(r["omega_i"], "n/a" if r["q_eff"] is None else r["q_eff"], "–" if r["ratio"] is None else r["ratio"])
+             for r in result.table()]
+    print(f"\nQ_eff of mode {result.target_mode} (omega_i* = {result.omega_i_star:.5g} rad/s)", file=out)
+    print(format_table(("omega_i [rad/s]", "Q_eff", "ratio to omega_i = 0"), table, ("{:.5g}", "{:.5g}", "{:.4g}")),
+          file=out)
+    for note in result.notes:
+        print(f"note: {note}", file=sys.stderr)
+    print(f"\nwrote {len(files)} files to {folder}", file=out)
+    for name, path in files.items():
+        print(f"  {path}", file=out)
+    if args.json:
+        json.dump(_clean(summary), sys.stdout, indent=2)
+        sys.stdout.write("\n")
+    return 0
