@@ -1,0 +1,96 @@
+"""``febeam sweep MODEL``: Q_eff against the decay exponent over a grid of drive frequencies."""
+
+from __future__ import annotations
+
+import argparse
+
+from .. import sweep as _sweep
+from ..atomic import write_text
+from ..errors import ModelError
+from ._common import add_json_arg, add_model_arg, format_table, load, print_json
+
+HELP = "Q_eff against omega_i (closed-form sweep over omega0 for each omega_i; defaults from [sweep])"
+
+
+def range_arg(text: str) -> tuple[float, float, float]:
+    """argparse type: ``start:stop:step`` [rad/s], stop included."""
+    parts = text.split(":")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        values = ()
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"must be start:stop:step (three numbers), got {text!r}")
+    if not values[2] > 0 or values[1] < values[0]:
+        raise argparse.ArgumentTypeError(f"needs step > 0 and stop >= start, got {text!r}")
+    return values
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    add_model_arg(parser)
+    parser.add_argument("--omega-i", type=range_arg, metavar="START:STOP:STEP", help="decay exponents [rad/s]")
+    parser.add_argument("--omega0", type=range_arg, metavar="START:STOP:STEP", help="drive frequencies [rad/s]")
+    parser.add_argument("--duration", type=float, help="record length T [s]")
+    parser.add_argument("--dt", type=float, help="sampling interval [s]")
+    parser.add_argument("--force-dof", help="DOF label of the force (default from the model)")
+    parser.add_argument("--output-dof", help="DOF label of the response (default from the model)")
+    parser.add_argument("--method", choices=("half-power", "parametric"), default="half-power",
+                        help="Q_eff estimator (default half-power)")
+    parser.add_argument("--no-refine", action="store_true",
+                        help="read Q_eff off the omega0 grid as given, without a fine grid at each peak")
+    parser.add_argument("--bin", choices=("exact", "nearest"), default="exact",
+                        help="DTFT at omega0 (exact) or at the nearest FFT bin, as an FFT of the record gives")
+    parser.add_argument("--out", metavar="FILE.csv", help="also write the Q_eff table as CSV")
+    add_json_arg(parser)
+
+
+def _settings(args, model):
+    spec = model.sweep
+    def pick(name, attr):
+        value = getattr(args, name)
+        if value is not None:
+            return value
+        if spec is None:
+            raise ModelError(f"{args.model} has no [sweep] table: give --{name.replace('_', '-')}")
+        return getattr(spec, attr)
+    return {
+        "omega_i": pick("omega_i", "omega_i"), "omega0": pick("omega0", "omega0"),
+        "duration": pick("duration", "duration"), "dt": pick("dt", "dt"),
+        "force": pick("force_dof", "force_dof"), "output": pick("output_dof", "output_dof"),
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    model = load(args)
+    s = _settings(args, model)
+    res = _sweep.sweep(
+        model.system, _sweep.grid(*s["omega_i"]), _sweep.grid(*s["omega0"]), duration=s["duration"], dt=s["dt"],
+        force=s["force"], output=s["output"], method=args.method, refine=not args.no_refine, bin=args.bin,
+    )
+    rows = res.rows()
+    if args.out:
+        keys = list(rows[0])
+        lines = [f"# model = {model.name}", f"# duration = {res.duration}", f"# dt = {res.dt}",
+                 f"# force_dof = {res.force_dof}", f"# output_dof = {res.output_dof}", ",".join(keys)]
+        lines += [",".join("" if r[k] is None else str(r[k]) for k in keys) for r in rows]
+        write_text(args.out, "\n".join(lines) + "\n")
+    if args.json:
+        print_json([{k: v for k, v in r.items()} for r in rows])
+        return 0
+    print(f"{model.name}: Q_eff sweep, T = {res.duration:g} s, dt = {res.dt:g} s, force {res.force_dof}, "
+          f"output {res.output_dof}, {res.omega0.size} omega0 from {res.omega0[0]:g} to {res.omega0[-1]:g} rad/s")
+    for w, (mode, pole) in enumerate(zip(res.modes, res.poles)):
+        print(f"mode {mode}: pole {pole.real:.6g} + {pole.imag:.6g}i rad/s, window "
+              f"{res.windows[w][0]:.6g}..{res.windows[w][1]:.6g} rad/s")
+    table = [(r["omega_i"], str(r["mode"]), r["q_eff"] if r["q_eff"] is not None else "failed",
+              r["omega_peak"] if r["omega_peak"] is not None else "-",
+              r["bandwidth"] if r["bandwidth"] is not None else "-") for r in rows]
+    print(format_table(["omega_i [rad/s]", "mode", "Q_eff", "omega_p [rad/s]", "bandwidth [rad/s]"], table,
+                       ["{:.4g}", "{}", "{:.5g}", "{:.6g}", "{:.4g}"]))
+    for w, mode in enumerate(res.modes):
+        try:
+            wi, q = res.best(w)
+        except ValueError:
+            continue
+        print(f"mode {mode}: largest Q_eff {q:.5g} at omega_i = {wi:g} rad/s")
+    return 0
