@@ -225,9 +225,18 @@ def _foh_weights(lam: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.
     return p, total - g1, g1
 
 
+def state_modes(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (2 n_dof,) and eigenvectors (2 n_dof, 2 n_dof) of the state matrix
+    ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` (dense)."""
+    n = system.n_dof
+    M, K, C = system.dense("M"), system.dense("K"), system.dense("C")
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
+    return sla.eig(A)
+
+
 def modal_response(system: LinearSystem, b: np.ndarray, t: np.ndarray, f: np.ndarray, c_out: np.ndarray,
                    *, shift: float = 0.0, c_frames: np.ndarray | None = None,
-                   frame_index: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray | None]:
+                   frame_index: np.ndarray | None = None, basis=None) -> tuple[np.ndarray, np.ndarray | None]:
     """Response from rest of ``M q'' + C q' + K q = b g(t)`` by exact state-space modal superposition.
 
     Parameters
@@ -248,6 +257,8 @@ def modal_response(system: LinearSystem, b: np.ndarray, t: np.ndarray, f: np.nda
         Omega [rad/s]: integrate ``z = e^(Omega t) q`` (eigenvalues lam + Omega).
     c_frames : ndarray, shape (n_points, n_dof), optional
         Further output rows, evaluated only at ``t[frame_index]``.
+    basis : (ndarray, ndarray), optional
+        :func:`state_modes` of ``system``, to reuse across calls.
 
     Returns
     -------
@@ -263,13 +274,9 @@ def modal_response(system: LinearSystem, b: np.ndarray, t: np.ndarray, f: np.nda
     Each is advanced by its exact first-order-hold recursion (a two-tap IIR filter).
     """
     n = system.n_dof
-    M, K, C = system.dense("M"), system.dense("K"), system.dense("C")
-    Minv_K = np.linalg.solve(M, K)
-    Minv_C = np.linalg.solve(M, C)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv_K, -Minv_C]])
-    lam, V = sla.eig(A)
+    lam, V = state_modes(system) if basis is None else basis
     lam = lam + shift
-    Bs = np.concatenate([np.zeros(n), np.linalg.solve(M, b)])
+    Bs = np.concatenate([np.zeros(n), np.linalg.solve(system.dense("M"), b)])
     beta = np.linalg.solve(V, Bs.astype(complex))
     h = float(t[1] - t[0])
     p, g0, g1 = _foh_weights(lam, h)
@@ -424,8 +431,10 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
                      f"{lo:.5g}..{hi:.5g} rad/s: move omega0 closer to it")
     f_target = _signal_values(exp.signal, t, exp.amplitude, exp.omega0, exp.cycles)
     sims = []
+    basis = state_modes(system)
     for wi in track(omegas, desc="simulate", show=progress):
-        z, frames = modal_response(system, b, t, f_target, c_out, shift=wi, c_frames=c_frames, frame_index=frame_index)
+        z, frames = modal_response(system, b, t, f_target, c_out, shift=wi, c_frames=c_frames,
+                                   frame_index=frame_index, basis=basis)
         decay = np.exp(-wi * t)
         x = decay * z
         load = decay * f_target

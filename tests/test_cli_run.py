@@ -1,0 +1,70 @@
+"""`febeam run` and `febeam export` in-process: outputs, refusal to overwrite, headless --spawn."""
+
+import json
+from pathlib import Path
+
+import meshio
+import numpy as np
+
+from febeam.cli.main import main
+from febeam.viz import rrd_read
+
+MODELS = Path(__file__).resolve().parents[1] / "models"
+
+
+def test_run_writes_every_output_and_refuses_to_overwrite(tmp_path, capsys, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    out = tmp_path / "acr"
+    rc = main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), "--duration", "1.0", "--dt", "2e-4",
+               "--omega-i", "3", "--spawn"])
+    cap = capsys.readouterr()
+    assert rc == 0, cap.err
+    assert "omega_i* [rad/s]" in cap.out and "ratio to omega_i = 0" in cap.out
+    assert "not starting a Rerun viewer" in cap.err
+    names = {p.name for p in out.iterdir()}
+    assert {"frf.png", "qeff_vs_omega_i.png", "envelope.png", "modes.png", "poles.png", "run.rrd",
+            "modes.vtu", "timeseries.npz", "summary.json"} <= names
+    assert not [n for n in names if ".part" in n]
+    summary = json.loads((out / "summary.json").read_text())
+    wis = [row["omega_i"] for row in summary["qeff"]]
+    assert wis[:3] == [0.0, 7.0, summary["omega_i_star"]] and 3.0 in wis
+    assert summary["qeff"][0]["ratio"] == 1.0
+    assert all(row["q_eff"] > 0 for row in summary["qeff"])
+    data = np.load(out / "timeseries.npz")
+    assert data["t"][-1] == 1.0
+    np.testing.assert_allclose(data["z_omega_i_7"], np.exp(7.0 * data["t"]) * data["x_omega_i_7"], rtol=1e-9,
+                               atol=1e-18)
+    paths = rrd_read.entity_paths(out / "run.rrd")
+    assert "/response/x/omega_i_3" in paths and "/modes/mode_6" in paths
+    assert len(meshio.read(out / "modes.vtu").points) == 41
+    # a second run into the same folder is refused, then allowed with --force
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), "--duration", "0.5", "--no-figures",
+                 "--no-rerun"]) == 2
+    assert "already exists" in capsys.readouterr().err
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), "--duration", "0.5", "--no-figures",
+                 "--no-rerun", "--force"]) == 0
+
+
+def test_run_on_a_chain_with_a_continuous_drive(tmp_path, capsys):
+    out = tmp_path / "sdof"
+    assert main(["run", str(MODELS / "sdof.toml"), "--out", str(out), "--json"]) == 0
+    cap = capsys.readouterr()
+    summary = json.loads(cap.out)
+    assert summary["omega_i_star"] == 5.0 or abs(summary["omega_i_star"] - 5.0) < 1e-9
+    assert summary["qeff"][0]["q_eff"] is None and "sweep" in summary["qeff"][0]["note"]
+    assert (out / "envelope.png").exists()
+
+
+def test_run_errors_are_one_line(tmp_path, capsys):
+    assert main(["run", str(tmp_path / "missing.toml")]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
+def test_export_writes_modes(tmp_path, capsys):
+    path = tmp_path / "m.vtu"
+    assert main(["export", str(MODELS / "aluminium.toml"), "-o", str(path), "-n", "3"]) == 0
+    mesh = meshio.read(path)
+    assert {"mode_1", "mode_2", "mode_3"} <= set(mesh.point_data) and "mode_4" not in mesh.point_data
+    assert main(["export", str(MODELS / "aluminium.toml"), "-o", str(path)]) == 2
+    assert "exists" in capsys.readouterr().err
