@@ -151,3 +151,21 @@ def test_bad_input(tmp_path):
     with pytest.raises(AnalysisError, match="strictly increasing"):
         FrfCurve(0.0, np.array([2.0, 1.0]), np.array([1.0, 1.0]))
     assert not list(tmp_path.iterdir())
+
+
+def test_record_transient_from_a_result_object(tmp_path):
+    from types import SimpleNamespace
+
+    from febeam.viz.rerun_log import record_transient
+
+    s = febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=4).system()
+    t = np.linspace(0, 0.1, 101)
+    z = np.sin(500 * t)
+    res = SimpleNamespace(t=t, outputs={"tip_displacement": z}, loads=np.sin(500 * t)[:, None] * np.exp(-2 * t)[:, None],
+                          shift=2.0, displacement=np.outer(z, np.ones(s.n_dof)), system_name="beam")
+    info = record_transient(res, tmp_path / "sim.rrd", system=s)
+    _, x = rrd_read.scalars(info.path, "/response/x/omega_i_2")
+    np.testing.assert_allclose(x, np.exp(-2 * t) * z, rtol=1e-14)
+    _, zz = rrd_read.scalars(info.path, "/response/z/omega_i_2")
+    np.testing.assert_array_equal(zz, z)
+    assert "/beam/deflection/omega_i_2" in rrd_read.entity_paths(info.path)

@@ -706,3 +706,66 @@ def record_modes(system: LinearSystem, modal, path: str | os.PathLike, *, poles=
     """
     return write_recording(path, system=system, modal=modal, poles=poles,
                            summary=modes_summary(system, modal, poles), spawn=spawn, recording_id=recording_id)
+
+
+def trace_from_transient(result, *, output: str | None = None, omega_i: float | None = None,
+                         load_unit: str = "N") -> Trace:
+    """A :class:`Trace` from a :class:`febeam.transient.TransientResult` (duck-typed).
+
+    Parameters
+    ----------
+    result : TransientResult
+        Uses ``t``, ``outputs``, ``loads``, ``shift`` and, when present, ``displacement``.
+    output : str, optional
+        Output name (default: the first).
+    omega_i : float, optional
+        Decay exponent of the excitation [rad/s] (default: ``result.shift``).
+        When ``result.shift`` is nonzero its outputs hold z; x = e^(-shift t) z.
+    """
+    t = np.asarray(result.t, dtype=float)
+    names = list(result.outputs)
+    if not names:
+        raise AnalysisError("the transient result has no outputs to record")
+    name = names[0] if output is None else output
+    if name not in result.outputs:
+        raise AnalysisError(f"output must be one of {', '.join(names)}, got {name!r}")
+    shift = float(getattr(result, "shift", 0.0) or 0.0)
+    wi = shift if omega_i is None else float(omega_i)
+    y = np.asarray(result.outputs[name], dtype=float)
+    loads = np.asarray(result.loads, dtype=float)
+    F = loads[:, 0] if loads.ndim == 2 else loads
+    u = getattr(result, "displacement", None)
+    if shift:
+        decay = np.exp(-shift * (t - t[0]))
+        x, z = decay * y, (y if wi == shift else None)
+        u = None if u is None else np.asarray(u) * decay[:, None]
+    else:
+        x, z = y, None
+    return Trace(omega_i=wi, t=t, x=x, F=F, z=z, u=u, output=name, load_unit=load_unit)
+
+
+def record_transient(result, path: str | os.PathLike, *, system: LinearSystem | None = None,
+                     output: str | None = None, omega_i: float | None = None, spawn: bool = False,
+                     load_unit: str = "N") -> RecordingInfo:
+    """Write the .rrd of one transient simulation (for ``febeam simulate --rerun PATH``).
+
+    Parameters
+    ----------
+    result : TransientResult
+        From :func:`febeam.transient.simulate`.
+    path : str or path-like
+        Output .rrd file.
+    system : LinearSystem, optional
+        The simulated system: draws the animated structure when ``result``
+        holds the displacement field (``field=True``).
+    output, omega_i, load_unit
+        As in :func:`trace_from_transient`.
+    spawn : bool
+        Also open a viewer when one can start.
+    """
+    trace = trace_from_transient(result, output=output, omega_i=omega_i, load_unit=load_unit)
+    if system is not None and trace.u is not None and trace.u.shape[1] != system.n_dof:
+        raise AnalysisError(f"the result's field has {trace.u.shape[1]} DOFs, the system {system.n_dof}")
+    summary = f"### {getattr(result, 'system_name', '') or 'simulation'}\n\n`{result!r}`"
+    return write_recording(path, system=system if trace.u is not None else None, traces=[trace],
+                           summary=summary, spawn=spawn)
