@@ -1,0 +1,206 @@
+"""``simulate``: the public entry point of transient analysis."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from .. import _checks
+from ..errors import AnalysisError
+from ..signals import Sampled, Signal, T_inverse
+from ..system import LinearSystem
+from .base import Integrator, Problem
+from .direct import CentralDifference, GeneralizedAlpha, HHT, Newmark
+from .loads import BaseExcitation, NodalLoad, PointForce
+from .modal import ExactModal
+from .outputs import Output, as_output
+from .result import TransientResult
+
+#: Method name -> integrator class.
+METHODS: dict[str, type[Integrator]] = {
+    "exact": ExactModal,
+    "newmark": Newmark,
+    "hht": HHT,
+    "generalized-alpha": GeneralizedAlpha,
+    "central-difference": CentralDifference,
+}
+
+
+def time_grid(duration: float, dt: float) -> np.ndarray:
+    """Uniform grid ``0, dt, ..., duration`` [s] (the last point within dt/1e6 of ``duration``)."""
+    duration = _checks.positive("duration", duration, AnalysisError)
+    dt = _checks.positive("dt", dt, AnalysisError)
+    n = int(np.floor(duration / dt * (1 + 1e-12) + 1e-9))
+    if n < 1:
+        raise AnalysisError(f"duration ({duration:g} s) must be at least one step dt ({dt:g} s)")
+    return np.arange(n + 1) * dt
+
+
+def _as_method(method: str | Integrator) -> Integrator:
+    if isinstance(method, Integrator):
+        return method
+    if isinstance(method, str):
+        if method not in METHODS:
+            raise AnalysisError(f"method must be one of {', '.join(repr(m) for m in METHODS)} "
+                                f"or an Integrator instance, got {method!r}")
+        return METHODS[method]()
+    raise AnalysisError(f"method must be a name or an Integrator instance, got {method!r}")
+
+
+def _check_grid(t: Any) -> np.ndarray:
+    t = np.array(t, dtype=float).ravel()
+    if t.size < 2:
+        raise AnalysisError(f"t must hold at least 2 times, got {t.size}")
+    if not np.all(np.isfinite(t)):
+        raise AnalysisError("t must be finite")
+    d = np.diff(t)
+    h = (t[-1] - t[0]) / (t.size - 1)
+    if not h > 0 or np.max(np.abs(d - h)) > 1e-9 * h + 1e-12 * max(abs(t[-1]), 1.0):
+        raise AnalysisError("t must be a uniform, increasing time grid (use febeam.transient.time_grid)")
+    return t[0] + h * np.arange(t.size)
+
+
+def simulate(
+    system: LinearSystem,
+    loads: Any,
+    t: Any,
+    *,
+    method: str | Integrator = "exact",
+    outputs: Sequence[Any] = ("tip",),
+    x0: Any = None,
+    v0: Any = None,
+    field: bool = False,
+    shift: float = 0.0,
+    progress: str = "simulate",
+) -> TransientResult:
+    """Transient response of a linear system to loads.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system (beam or lumped).
+    loads : PointForce, NodalLoad, BaseExcitation, or a sequence of them
+        The excitation; at most one :class:`BaseExcitation`.
+    t : array_like, shape (n_t,)
+        Uniform time grid [s] (see :func:`time_grid`).
+    method : str or Integrator
+        ``"exact"`` (default, modal superposition without discretisation
+        error), ``"newmark"``, ``"hht"``, ``"generalized-alpha"``,
+        ``"central-difference"``, or an instance such as
+        ``Newmark(beta=0.3025, gamma=0.6)``.
+    outputs : sequence of Output or location
+        What to record; a bare ``"tip"``, DOF label or position [m] records
+        the displacement there.  Default: the tip displacement.
+    x0, v0 : array_like, shape (n_dof,), optional
+        Initial displacement [m] and velocity [m/s] relative to the supports (default rest).
+    field : bool
+        Also return the displacement, velocity and acceleration of every DOF.
+    shift : float
+        Omega [rad/s]. When nonzero, integrate the transformed system of
+        ``z = exp(Omega t) x`` directly (outputs then hold z, z', z''),
+        which stays representable on long records where ``exp(Omega t)``
+        overflows a product ``exp(Omega t) x(t)``.
+    progress : str
+        Label of the progress bar (drawn only on a terminal).
+
+    Returns
+    -------
+    TransientResult
+
+    Notes
+    -----
+    Physical frame:
+    :math:`M\\ddot x + C\\dot x + Kx = f(t) = \\sum_j b_j g_j(t)`; under base
+    excitation :math:`f = -M r\\, a_b(t)` in relative coordinates.
+    Transformed frame (``shift`` = Omega, section 2.2 of the paper):
+
+    .. math:: M\\ddot z + (C - 2\\Omega M)\\dot z + (K - \\Omega C + \\Omega^2 M) z
+              = e^{\\Omega t} f(t), \\qquad z(0) = x(0),\\ \\dot z(0) = \\dot x(0) + \\Omega x(0).
+    """
+    if not isinstance(system, LinearSystem):
+        raise AnalysisError(f"system must be a LinearSystem, got {type(system).__name__}")
+    integrator = _as_method(method)
+    t = _check_grid(t)
+    shift = _checks.finite("shift", shift, AnalysisError)
+    if isinstance(loads, (PointForce, NodalLoad, BaseExcitation)):
+        loads = (loads,)
+    loads = tuple(loads)
+    if not loads:
+        raise AnalysisError("loads must hold at least one load (PointForce, NodalLoad or BaseExcitation)")
+    base = None
+    cols, sigs, applied, names = [], [], [], []
+    for ld in loads:
+        if not isinstance(ld, (PointForce, NodalLoad, BaseExcitation)):
+            raise AnalysisError(f"loads must be PointForce, NodalLoad or BaseExcitation, got {ld!r}")
+        if isinstance(ld, BaseExcitation):
+            if base is not None:
+                raise AnalysisError("at most one BaseExcitation per simulation")
+            base = ld
+        b, g = ld.resolve(system)
+        cols.append(b)
+        sigs.append(g)
+        applied.append(g(t) if isinstance(ld, BaseExcitation) else ld.signal(t))
+        names.append(repr(ld))
+    B = np.column_stack(cols)
+    if shift:
+        sigs = [T_inverse(g, shift) for g in sigs]
+    G = np.column_stack([g(t) for g in sigs])
+    if not np.all(np.isfinite(G)):
+        raise AnalysisError("a load is not finite on the time grid (overflow of exp(shift t)?)")
+    n = system.n_dof
+
+    def vec(v, name):
+        if v is None:
+            return np.zeros(n)
+        v = np.array(v, dtype=float)
+        if v.shape != (n,) or not np.all(np.isfinite(v)):
+            raise AnalysisError(f"{name} must be a finite array of shape ({n},), got shape {v.shape}")
+        return v
+
+    x0, v0 = vec(x0, "x0"), vec(v0, "v0")
+    outs = [as_output(o) for o in outputs]
+    Cd, Cv, Ca, onames, base_add = [], [], [], [], []
+    for o in outs:
+        name, c, rb = o.resolve(system)
+        if name in onames:
+            raise AnalysisError(f"two outputs are named {name!r}; give one a name=")
+        z = np.zeros(n)
+        Cd.append(c if o.quantity == "displacement" else z)
+        Cv.append(c if o.quantity == "velocity" else z)
+        Ca.append(c if o.quantity == "acceleration" else z)
+        onames.append(name)
+        base_add.append((o.quantity, rb if o.frame == "absolute" else 0.0))
+    problem = Problem(system=system, t=t, B=B, signals=tuple(sigs), G=G, x0=x0, v0=v0,
+                      Cd=np.array(Cd).reshape(len(outs), n), Cv=np.array(Cv).reshape(len(outs), n),
+                      Ca=np.array(Ca).reshape(len(outs), n), field=field, shift=shift, progress_desc=progress)
+    sol = integrator.solve(problem)
+    Y = np.array(sol.Y)
+    if base is not None and any(rb for _, rb in base_add):
+        ub, vb, ab = base.motion(t - t[0])
+        scale = np.exp(shift * t) if shift else 1.0
+        for k, (q, rb) in enumerate(base_add):
+            if rb:
+                m = {"displacement": ub, "velocity": vb, "acceleration": ab}[q]
+                if shift:
+                    # z_abs = e^{Omega t}(u + r u_b): derivatives of e^{Omega t} u_b by the product rule.
+                    m = {"displacement": ub, "velocity": vb + shift * ub,
+                         "acceleration": ab + 2 * shift * vb + shift * shift * ub}[q]
+                Y[:, k] += rb * scale * m
+    return TransientResult(
+        t=t,
+        outputs={nm: np.ascontiguousarray(Y[:, k]) for k, nm in enumerate(onames)},
+        loads=np.column_stack(applied),
+        load_names=tuple(names),
+        method=integrator.name,
+        parameters=integrator.parameters(),
+        counters=dict(sol.counters),
+        shift=shift,
+        displacement=sol.X,
+        velocity=sol.V,
+        acceleration=sol.A,
+        dof_labels=system.dof_labels,
+        system_name=system.name,
+    )
