@@ -10,6 +10,11 @@ from .errors import AnalysisError, ConvergenceError, FebeamError, ModelError, St
 from .lumped import chain, sdof
 from .modal import ModalResult, PoleResult, modes, poles
 from .system import BeamMesh, LinearSystem, ModalDamping, RayleighDamping
+from .modelfile import Model, load_model
+from .spectral import FRF, Spectrum, frf, spectrum, target_signal
+from .qeff import BandEdgeError, QeffResult, ResolutionWarning, qeff
+from .sweep import RecordSweepResult, SweepResult, record_length_sweep, sweep
+from .experiment import RunResult, run_experiment
 
 __version__ = "0.1.0"
 
@@ -19,4 +24,9 @@ __all__ = [
     "fit_rayleigh", "rayleigh_for_modes", "with_modal_damping", "RayleighFit",
     "calibrate_modulus", "check_mismatch", "CalibrationResult", "CalibrationWarning",
     "FebeamError", "ModelError", "AnalysisError", "ConvergenceError", "StabilityError",
+    "Model", "load_model",
+    "FRF", "Spectrum", "frf", "spectrum", "target_signal",
+    "QeffResult", "qeff", "BandEdgeError", "ResolutionWarning",
+    "SweepResult", "RecordSweepResult", "sweep", "record_length_sweep",
+    "RunResult", "run_experiment",
 ]
