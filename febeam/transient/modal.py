@@ -112,7 +112,7 @@ def _select_modes(system: LinearSystem, n_modes: int | None, omega_max: float | 
     if n_modes is not None:
         return compute_modes(system, min(n_modes, n_dof))
     if omega_max is None:
-        if n_dof <= DEFAULT_ALL_MODES:
+        if n_dof <= DEFAULT_ALL_MODES and system.mesh is None:
             return compute_modes(system, n_dof, method="dense")
         omega_max = DEFAULT_CUTOFF * (load_omega or 0.0)
         omega_max = max(omega_max, 1.0)
@@ -267,8 +267,12 @@ class ExactModal(Integrator):
         Number of lowest modes kept.
     omega_max : float, optional
         Keep the modes with natural frequency <= omega_max [rad/s].
-        Default (neither given): every mode for systems up to 400 DOFs, else
-        the modes up to 20 times the highest load frequency.
+        Default (neither given): every mode for lumped systems up to 400
+        DOFs; for beams and larger systems the modes up to 20 times the
+        highest load frequency (Nyquist for sampled loads), from the
+        well-conditioned beam eigensolver, plus the static correction.  (A
+        dense eigensolution of a fine beam mesh loses accuracy like
+        ``eps (omega_max / omega_1)^2``, about 1e-7 at 40 elements.)
     static_correction : bool
         Add the residual flexibility of the truncated modes to the displacement.
     hold : {"auto", "foh"}
@@ -431,8 +435,15 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str) -> Solution:
                 mu = np.exp(lj * h)
                 eta = np.empty(n_t, dtype=complex)
                 eta[0] = eta0[j]
-                if n_t > 1:
-                    eta[1:], _ = ssig.lfilter([1.0], [1.0, -mu], Ub[:, jj], zi=np.array([mu * eta0[j]]))
+                u = Ub[:, jj]
+                nz = np.flatnonzero(u)
+                k_e = int(nz[-1]) + 1 if nz.size else 0  # forcing is zero from step k_e on
+                if k_e:
+                    eta[1 : k_e + 1], _ = ssig.lfilter([1.0], [1.0, -mu], np.ascontiguousarray(u[:k_e]),
+                                                       zi=np.array([mu * eta0[j]]))
+                if k_e + 1 < n_t:
+                    # Free motion after the load: exact powers of mu (also avoids slow subnormal arithmetic).
+                    eta[k_e + 1 :] = eta[k_e] * np.exp(lj * h * np.arange(1, n_t - k_e))
                 wj = fm.weight[j]
                 coef = Od[:, j] + lj * Ov[:, j] + lj * lj * Oa[:, j]  # (n_out,)
                 Y += wj * np.real(np.multiply.outer(eta, coef))
