@@ -53,8 +53,11 @@ class Output:
         c, where = _locate(system, self.at)
         frame = "absolute_" if self.frame == "absolute" else ""
         name = self.name or f"{where}_{frame}{self.quantity}"
-        # A rigid translation u_b moves the point by (c @ r) u_b.
-        return name, c, float(c @ system.base_influence)
+        if system.mesh is not None and not (isinstance(self.at, str) and self.at != "tip"):
+            rb = 1.0  # a rigid translation of the supports moves every point of the beam by u_b
+        else:
+            rb = float(c @ system.base_influence)  # a DOF: its entry of r
+        return name, c, rb
 
 
 def as_output(spec: Any) -> Output:
