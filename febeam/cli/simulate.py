@@ -1,0 +1,148 @@
+"""``febeam simulate MODEL``: one transient run of a model's excitation, written as a time series.
+
+Defaults come from the model file's ``[experiment]``; every option overrides
+one of them.  ``--out`` writes ``.npz`` or ``.csv`` (atomically) with the
+columns ``t`` [s], ``load`` (the applied excitation F(t): force [N], or base
+acceleration [m/s^2] under ``--base``) and one per output (e.g.
+``tip_displacement`` [m]); CSV files start with ``# key = value`` metadata
+lines, npz files hold the same metadata as 0-d arrays.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import math
+
+import numpy as np
+
+from ..atomic import atomic_path, write_text
+from ..errors import AnalysisError, ModelError
+from ..modal import poles
+from ..signals import ComplexFrequency, ToneBurst
+from ..transient import METHODS, BaseExcitation, Output, PointForce, simulate, time_grid
+from ._common import add_json_arg, add_model_arg, load, positive_int, print_json
+
+HELP = "simulate the model's tone burst or complex-frequency drive; write the time series (.npz/.csv)"
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    add_model_arg(parser)
+    parser.add_argument("--signal", choices=("burst", "cf"), help="sine-windowed N-cycle burst or continuous "
+                        "F0 exp(-omega_i t) sin(omega0 t) (default: the model's)")
+    parser.add_argument("--omega0", type=float, help="driving (centre) frequency [rad/s]")
+    parser.add_argument("--cycles", type=positive_int, help="burst cycles N")
+    parser.add_argument("--omega-i", help="decay exponent [rad/s], or 'optimal' for omega_i* of the target mode "
+                        "(default: the last entry of the model's omega_i list)")
+    parser.add_argument("--amplitude", type=float, help="F0 [N], or base acceleration amplitude [m/s^2] with --base")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--base", action="store_true", help="drive the supports (base acceleration)")
+    where.add_argument("--force-at", help="point force at a position [m] along the beam, 'tip', or a DOF label")
+    parser.add_argument("--output", action="append", help="output point: 'tip', a position [m] or a DOF label "
+                        "(repeatable; default: the model's)")
+    parser.add_argument("--quantity", choices=("displacement", "velocity", "acceleration"), default="displacement",
+                        help="quantity recorded at each output point (default displacement)")
+    parser.add_argument("--absolute", action="store_true", help="record absolute motion (base excitation)")
+    parser.add_argument("--duration", type=float, help="record length [s]")
+    parser.add_argument("--dt", type=float, help="time step [s]")
+    parser.add_argument("--method", choices=tuple(METHODS), default="exact", help="integrator (default exact)")
+    parser.add_argument("--out", metavar="PATH", help="write the time series to PATH (.npz or .csv)")
+    add_json_arg(parser)
+
+
+def _location(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def _omega_i(value, model) -> float:
+    if isinstance(value, str) and value != "optimal":
+        try:
+            value = float(value)
+        except ValueError:
+            raise ModelError(f"--omega-i must be a number [rad/s] or 'optimal', got {value!r}") from None
+    if value == "optimal":
+        mode = model.experiment.target_mode if model.experiment else 1
+        pol = poles(model.system, n=max(mode, 1))
+        if mode > pol.n_modes:
+            raise ModelError(f"target mode {mode} is beyond the {pol.n_modes} poles found")
+        return float(pol.omega_i[mode - 1])
+    v = float(value)
+    if not math.isfinite(v):
+        raise ModelError(f"--omega-i must be finite, got {value!r}")
+    return v
+
+
+def run(args: argparse.Namespace) -> int:
+    model = load(args)
+    ex = model.experiment
+
+    def pick(opt, attr, what):
+        if opt is not None:
+            return opt
+        if ex is None:
+            raise ModelError(f"{model.name}: the model file has no [experiment]; give {what}")
+        return getattr(ex, attr)
+
+    signal = pick(args.signal, "signal", "--signal")
+    omega0 = pick(args.omega0, "omega0", "--omega0")
+    cycles = pick(args.cycles, "cycles", "--cycles")
+    amplitude = pick(args.amplitude, "amplitude", "--amplitude")
+    duration = pick(args.duration, "duration", "--duration")
+    dt = pick(args.dt, "dt", "--dt")
+    omega_i = _omega_i(args.omega_i if args.omega_i is not None else (ex.omega_i[-1] if ex else 0.0), model)
+    sig = ToneBurst(amplitude, omega0, cycles, omega_i) if signal == "burst" else \
+        ComplexFrequency(amplitude, omega0, omega_i)
+    if args.base or (args.force_at is None and ex is not None and ex.excitation == "base"):
+        load_ = BaseExcitation(sig)
+        excitation = "base"
+    else:
+        if args.force_at is not None:
+            at = _location(args.force_at)
+        elif ex is not None:
+            at = ex.position if ex.position is not None else ex.dof
+        else:
+            raise ModelError("give --force-at or --base")
+        load_ = PointForce(sig, at=at)
+        excitation = "force"
+    points = [_location(o) for o in args.output] if args.output else [ex.output if ex else "tip"]
+    frame = "absolute" if args.absolute else "relative"
+    outputs = [Output(p, args.quantity, frame) for p in points]
+    t = time_grid(duration, dt)
+    res = simulate(model.system, load_, t, method=args.method, outputs=outputs, progress=f"simulate {model.name}")
+    meta = {"model": model.name, "excitation": excitation, "signal": signal, "omega0": float(omega0),
+            "omega_i": float(omega_i), "cycles": int(cycles), "amplitude": float(amplitude),
+            "method": res.method, "dt": float(res.dt), "duration": float(t[-1])}
+    if args.out:
+        write_series(args.out, res, meta)
+    summary = {"model": model.name, "meta": meta, "outputs": res.summary(),
+               "counters": {k: v for k, v in res.counters.items() if isinstance(v, (int, float, str))}}
+    if args.json:
+        print_json(summary)
+    else:
+        print(f"{model.name}: {sig!r} ({excitation}), {len(t)} samples at dt = {res.dt:g} s, method {res.method}")
+        for name, s in res.summary().items():
+            print(f"  {name}: peak {s['peak']:.6g} at t = {s['t_peak']:.6g} s")
+        if args.out:
+            print(f"  wrote {args.out}")
+    return 0
+
+
+def write_series(path: str, res, meta: dict) -> None:
+    """Write ``t``, ``load`` and the outputs of ``res`` to ``.npz`` or ``.csv`` (atomically)."""
+    cols = {"t": res.t, "load": res.load, **res.outputs}
+    if path.endswith(".npz"):
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, **cols, **{k: np.array(v) for k, v in meta.items()})
+        return
+    if not path.endswith(".csv"):
+        raise AnalysisError(f"--out must end in .npz or .csv, got {path!r}")
+    buf = io.StringIO()
+    for k, v in meta.items():
+        buf.write(f"# {k} = {v}\n")
+    buf.write(",".join(cols) + "\n")
+    np.savetxt(buf, np.column_stack(list(cols.values())), delimiter=",", fmt="%.17g")
+    write_text(path, buf.getvalue())
