@@ -44,7 +44,9 @@ from .base import Integrator, Problem, Solution, Timer
 HOLDS = ("auto", "foh")
 STATE_SPACE_LIMIT = 1500  # DOFs up to which the complex-mode (dense) path is allowed
 DEFAULT_ALL_MODES = 400  # systems up to this size keep every mode by default
-DEFAULT_CUTOFF = 20.0  # otherwise keep modes up to this multiple of the highest load frequency
+DEFAULT_CUTOFF = 200.0  # otherwise keep modes up to this multiple of the highest load frequency
+# (the static correction leaves an error ~ (omega_load / omega_cut)^2 of the truncated modes' static share:
+# ~1e-9 of the peak on the paper's aluminium beam)
 
 
 @dataclass(frozen=True, eq=False)
@@ -268,7 +270,7 @@ class ExactModal(Integrator):
     omega_max : float, optional
         Keep the modes with natural frequency <= omega_max [rad/s].
         Default (neither given): every mode for lumped systems up to 400
-        DOFs; for beams and larger systems the modes up to 20 times the
+        DOFs; for beams and larger systems the modes up to 200 times the
         highest load frequency (Nyquist for sampled loads), from the
         well-conditioned beam eigensolver, plus the static correction.  (A
         dense eigensolution of a fine beam mesh loses accuracy like
