@@ -19,6 +19,20 @@ from ..progress import Progress
 from .base import Integrator, Problem, Solution, Timer, factorize, highest_frequency
 
 
+def _output_map(problem: Problem):
+    """``out(x, v, a)`` = Cd x + Cv v + Ca a, skipping zero maps (vector-matrix products: no BLAS gemv threading)."""
+    maps = [(i, np.ascontiguousarray(C.T)) for i, C in enumerate((problem.Cd, problem.Cv, problem.Ca)) if np.any(C)]
+    n_out = problem.n_out
+
+    def out(x, v, a):
+        y = np.zeros(n_out)
+        for i, CT in maps:
+            y += (x, v, a)[i] @ CT
+        return y
+
+    return out
+
+
 def _alpha_loop(problem: Problem, beta: float, gamma: float, alpha_m: float, alpha_f: float) -> Solution:
     """Generalized-alpha time stepping (Newmark when alpha_m = alpha_f = 0).
 
@@ -44,9 +58,9 @@ def _alpha_loop(problem: Problem, beta: float, gamma: float, alpha_m: float, alp
         f = problem.load(0)
         r0 = f - K @ x - (C @ v if C is not None else 0.0)
         a = solve_M(r0)
-        Cd, Cv, Ca = problem.Cd, problem.Cv, problem.Ca
+        out = _output_map(problem)
         Y = np.empty((n_t, problem.n_out))
-        Y[0] = Cd @ x + Cv @ v + Ca @ a
+        Y[0] = out(x, v, a)
         fields = problem.field
         if fields:
             X, V, A = (np.empty((n_t, n)) for _ in range(3))
@@ -74,7 +88,7 @@ def _alpha_loop(problem: Problem, beta: float, gamma: float, alpha_m: float, alp
                 a = solve(rhs)
                 x = xt + d1 * a
                 v = vt + d2 * a
-                Y[k] = Cd @ x + Cv @ v + Ca @ a
+                Y[k] = out(x, v, a)
                 if fields:
                     X[k], V[k], A[k] = x, v, a
                 if k % stride == 0:
@@ -250,7 +264,7 @@ class CentralDifference(Integrator):
             Kc = K - (2.0 / (h * h)) * M
             Mm = M / (h * h) - (C / (2 * h) if C is not None else 0 * M)
             B, G = problem.B, problem.G
-            Cd, Cv, Ca = problem.Cd, problem.Cv, problem.Ca
+            out = _output_map(problem)
             Y = np.empty((n_t, problem.n_out))
             fields = problem.field
             if fields:
@@ -264,7 +278,7 @@ class CentralDifference(Integrator):
                     x_next = solve(fk - Kc @ x - Mm @ x_prev)
                     v = (x_next - x_prev) / (2 * h)
                     a = (x_next - 2 * x + x_prev) / (h * h)
-                    Y[k] = Cd @ x + Cv @ v + Ca @ a
+                    Y[k] = out(x, v, a)
                     if fields:
                         X[k], V[k], A[k] = x, v, a
                     x_prev, x = x, x_next
