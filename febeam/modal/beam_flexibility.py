@@ -31,8 +31,11 @@ kinematics and deflated by an M-orthogonal projection.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..system import LinearSystem
@@ -44,6 +47,23 @@ _LEFT_FREE = {
     "sliding": (True, False),
     "free": (True, True),
 }
+
+
+def _scaled_pinv(S: np.ndarray, n_r: int) -> np.ndarray:
+    """Pseudo-inverse of the KKT matrix ``[[0, A_r^T], [A_r, -A D A^T]]`` as ``P (P S P)^+ P``.
+
+    ``P = diag(p, ..., q, ...)`` brings both blocks to unit size: ``q^2 |A D A^T| = 1``,
+    ``p q |A_r| = 1``.  Unscaled (or row-equilibrated), the entries of ``S^+`` that are small
+    but matter (``~ A D A^T / A_r^2``) are swamped by round-off of the O(1) ones: the static
+    solve of a 6-element pinned-pinned beam with EI = 1e7 N m^2 was off by 7e-9, and with
+    EI = 4e-8 N m^2 pinv's cut-off dropped a singular value (omega_1 off by 36 %).
+    """
+    ada = np.abs(S[n_r:, n_r:]).max() if S[n_r:, n_r:].size else 0.0
+    ar = np.abs(S[n_r:, :n_r]).max() if S[n_r:, :n_r].size else 0.0
+    q = 1.0 / np.sqrt(ada) if ada > 0 else 1.0
+    p = 1.0 / (ar * q) if ar > 0 else 1.0
+    d = np.concatenate([np.full(n_r, p), np.full(len(S) - n_r, q)])
+    return d[:, None] * np.linalg.pinv(d[:, None] * S * d[None, :], rcond=1e-12) * d[None, :]
 
 
 class BeamFlexibility:
@@ -60,6 +80,12 @@ class BeamFlexibility:
         if mesh is None:
             raise ValueError("BeamFlexibility needs a beam system (system.mesh is None)")
         self.system = system
+        self._inner = None
+        if np.sum(mesh.dof_map[-1] < 0) > np.sum(mesh.dof_map[0] < 0):
+            # Integrate from the more constrained end: from a free left end the reactions of a
+            # constrained right end cancel the loads' moments and cost up to ~1e-7 in omega.
+            self._mirror(system)
+            return
         self.h = mesh.h
         self.n = mesh.n_elements
         self.n_nodes = self.n + 1
@@ -86,7 +112,7 @@ class BeamFlexibility:
         S[: self.n_r, self.n_r :] = self._A_r.T
         S[self.n_r :, : self.n_r] = self._A_r
         S[self.n_r :, self.n_r :] = -ADA
-        self._S_pinv = np.linalg.pinv(S, rcond=1e-12) if S.size else S
+        self._S_pinv = _scaled_pinv(S, self.n_r) if S.size else S
         # Rigid-body modes: left rigid motions that satisfy the right constraints.
         if self.n_r:
             if self.n_c:
@@ -107,6 +133,43 @@ class BeamFlexibility:
         else:
             self.rigid = np.zeros((system.n_dof, 0))
             self._MR = self.rigid
+
+    def _mirror(self, system: LinearSystem) -> None:
+        """Delegate to the mirrored beam (x -> L - x, w -> w, theta -> -theta)."""
+        mesh = system.mesh
+        dm = mesh.dof_map[::-1]
+        keep = dm.ravel() >= 0
+        perm = dm.ravel()[keep]  # mirrored DOF k is original DOF perm[k] ...
+        sgn = np.tile([1.0, -1.0], len(dm))[keep]  # ... times sgn[k]
+        new_map = -np.ones_like(dm)
+        new_map.ravel()[keep] = np.arange(int(keep.sum()))
+        S = sp.diags_array(sgn, format="csr")
+        mirrored = LinearSystem(
+            M=(S @ sp.csr_array(system.M)[perm][:, perm] @ S).tocsr(),
+            K=(S @ sp.csr_array(system.K)[perm][:, perm] @ S).tocsr(),
+            dof_labels=tuple(system.dof_labels[i] for i in perm),
+            mesh=dataclasses.replace(
+                mesh,
+                node_x=mesh.node_x[-1] - mesh.node_x[::-1],
+                EI=mesh.EI[::-1].copy(),
+                rhoA=mesh.rhoA[::-1].copy(),
+                supports=(mesh.supports[1], mesh.supports[0]),
+                dof_map=new_map,
+            ),
+            name=system.name,
+        )
+        self._inner = BeamFlexibility(mirrored)
+        self._perm, self._sgn = perm, sgn
+        self.rigid = self._from_mirror(self._inner.rigid)
+        self._MR = system.M @ self.rigid
+
+    def _to_mirror(self, b: np.ndarray) -> np.ndarray:
+        return self._sgn * b[self._perm]
+
+    def _from_mirror(self, u: np.ndarray) -> np.ndarray:
+        out = np.empty_like(u)
+        out[self._perm] = (self._sgn * u.T).T
+        return out
 
     # ---------------------------------------------------------- kinematics
     def _D(self, g: np.ndarray) -> np.ndarray:
@@ -183,6 +246,8 @@ class BeamFlexibility:
         b : ndarray, shape (n_dof,)
             Nodal loads [N, N m].
         """
+        if self._inner is not None:
+            return self._from_mirror(self._inner.solve(self._to_mirror(b)))
         g = self.Tt(self.project_load(b))
         g_r, g_d = g[: self.n_r], g[self.n_r :]
         Dg = self._D(g_d)
