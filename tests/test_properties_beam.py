@@ -27,7 +27,7 @@ beams = st.builds(
     mass=st.sampled_from(("consistent", "lumped")),
 )
 
-SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @SETTINGS
@@ -80,7 +80,4 @@ def test_frequencies_scale_with_sqrt_e_over_rho(beam):
     n = max(1, min(4, s.n_dof - 3))
     w = modes(s, n).omega
     w2 = modes(beam.replace(E=4 * beam.E, rho=beam.rho / 4).system(), n).omega
-    # 1e-7, not 1e-12: with a free/pinned/sliding LEFT end and a constrained right end the flexibility
-    # solver goes through a small KKT system whose scaling depends on E, rho; hypothesis found 1.4e-8
-    # (6 free-clamped elements, E = 2.2e9, rho = 10). The mirrored beam (clamped-free) is exact to 1e-12.
-    np.testing.assert_allclose(w2, 4 * w, rtol=1e-7, atol=1e-8 * w.max())
+    np.testing.assert_allclose(w2, 4 * w, rtol=1e-9, atol=1e-9 * w.max())
