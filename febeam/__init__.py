@@ -12,8 +12,10 @@ from .modal import ModalResult, PoleResult, modes, poles
 from .system import BeamMesh, LinearSystem, ModalDamping, RayleighDamping
 from .modelfile import Model, load_model
 from .spectral import FRF, Spectrum, frf, spectrum, target_signal
-from .qeff import BandEdgeError, QeffResult, ResolutionWarning, qeff
-from .sweep import RecordSweepResult, SweepResult, record_length_sweep, sweep
+from .qeff import BandEdgeError, QeffResult, ResolutionWarning
+from .sweep import RecordSweepResult, SweepResult, record_length_sweep
+# The functions febeam.qeff.qeff and febeam.sweep.sweep are not lifted here: their
+# names would hide the modules febeam.qeff and febeam.sweep.
 from .experiment import RunResult, run_experiment
 
 __version__ = "0.1.0"
@@ -26,7 +28,7 @@ __all__ = [
     "FebeamError", "ModelError", "AnalysisError", "ConvergenceError", "StabilityError",
     "Model", "load_model",
     "FRF", "Spectrum", "frf", "spectrum", "target_signal",
-    "QeffResult", "qeff", "BandEdgeError", "ResolutionWarning",
-    "SweepResult", "RecordSweepResult", "sweep", "record_length_sweep",
+    "QeffResult", "BandEdgeError", "ResolutionWarning",
+    "SweepResult", "RecordSweepResult", "record_length_sweep",
     "RunResult", "run_experiment",
 ]
