@@ -11,6 +11,11 @@ from .lumped import chain, sdof
 from .modal import ModalResult, PoleResult, modes, poles
 from .system import BeamMesh, LinearSystem, ModalDamping, RayleighDamping
 from .modelfile import Model, load_model
+from .signals import ComplexFrequency, ExpSignal, Harmonic, Sampled, Signal, ToneBurst, T, T_inverse
+from .transient import (
+    BaseExcitation, CentralDifference, ExactModal, GeneralizedAlpha, HHT, NodalLoad, Newmark, Output,
+    PointForce, TransientResult, simulate, time_grid,
+)
 from .spectral import FRF, Spectrum, frf, spectrum, target_signal
 from .qeff import BandEdgeError, QeffResult, ResolutionWarning
 from .sweep import RecordSweepResult, SweepResult, record_length_sweep
@@ -27,6 +32,9 @@ __all__ = [
     "calibrate_modulus", "check_mismatch", "CalibrationResult", "CalibrationWarning",
     "FebeamError", "ModelError", "AnalysisError", "ConvergenceError", "StabilityError",
     "Model", "load_model",
+    "Signal", "Harmonic", "ComplexFrequency", "ToneBurst", "Sampled", "ExpSignal", "T", "T_inverse",
+    "simulate", "time_grid", "TransientResult", "PointForce", "NodalLoad", "BaseExcitation", "Output",
+    "ExactModal", "Newmark", "HHT", "GeneralizedAlpha", "CentralDifference",
     "FRF", "Spectrum", "frf", "spectrum", "target_signal",
     "QeffResult", "BandEdgeError", "ResolutionWarning",
     "SweepResult", "RecordSweepResult", "record_length_sweep",
