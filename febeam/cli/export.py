@@ -12,6 +12,7 @@ HELP = "write the model's mode shapes for ParaView (.vtu, VTK line cells, one po
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     add_model_arg(parser)
     parser.add_argument("-o", "--output", metavar="PATH", help="output .vtu file (default: <model name>_modes.vtu)")
     parser.add_argument("-n", "--modes", metavar="N", type=positive_int, default=6, help="number of modes (default 6)")
@@ -19,6 +20,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Write the mode shapes of ``args.model`` for ParaView; return the exit code."""
     from ..modal import modes
     from ..viz.export import write_modes_vtu
 

@@ -27,6 +27,7 @@ def _window_arg(text: str) -> tuple[float, float]:
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     parser.add_argument("file", metavar="FILE", help="time series, .csv or .npz (keys t, load, responses)")
     parser.add_argument("--omega-i", type=float, help="decay exponent [rad/s] (default: the file's omega_i)")
     parser.add_argument("--response", help="response column (default: the only one besides t and load)")
@@ -94,6 +95,7 @@ def read_series(path: str | Path) -> tuple[dict[str, np.ndarray], dict[str, str]
 
 
 def run(args: argparse.Namespace) -> int:
+    """Estimate Q_eff from the time series in ``args.file``; return the exit code."""
     cols, meta = read_series(args.file)
     for key in ("t", args.load):
         if key not in cols:

@@ -27,6 +27,7 @@ def range_arg(text: str) -> tuple[float, float, float]:
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     add_model_arg(parser)
     parser.add_argument("--omega-i", type=range_arg, metavar="START:STOP:STEP", help="decay exponents [rad/s]")
     parser.add_argument("--omega0", type=range_arg, metavar="START:STOP:STEP", help="drive frequencies [rad/s]")
@@ -61,6 +62,7 @@ def _settings(args, model):
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run the Q_eff sweep of ``args.model``; print a table or JSON; return the exit code."""
     model = load(args)
     s = _settings(args, model)
     res = _sweep.sweep(

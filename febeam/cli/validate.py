@@ -13,6 +13,7 @@ HELP = "reproduce the paper's section-2 results: figures and markdown reports un
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     parser.add_argument("--quick", action="store_true", help="CI's fast subset (coarser grids)")
     parser.add_argument("--out", metavar="DIR", help="output folder (default validation/out)")
     parser.add_argument("--only", action="append", metavar="NAME", help="run only this script (repeatable)")
@@ -28,5 +29,6 @@ def _validation_package():
 
 
 def run(args: argparse.Namespace) -> int:
+    """Regenerate the validation reports; return the exit code."""
     validation = _validation_package()
     return validation.run_all(out=args.out, quick=args.quick, only=args.only)

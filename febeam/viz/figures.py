@@ -103,6 +103,10 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
         Effective quality factors [–].
     omega_i_star : float, optional
         Optimal decay exponent zeta * omega_n [rad/s], marked.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when omitted.
+    label : str
+        Legend label of the curve.
 
     Returns
     -------
@@ -135,6 +139,8 @@ def qeff_record_length_plot(record_length, q_eff, ax=None, *, omega_i: float | N
         Q_eff [–] of each record.
     omega_i : float, optional
         The decay exponent used [rad/s], for the legend.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when omitted.
 
     Returns
     -------
@@ -185,6 +191,8 @@ def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_the
         Plot only t <= this [s].
     unit_scale, unit : float, str
         Display unit of x (default mm).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when omitted.
 
     Returns
     -------
@@ -227,6 +235,8 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force"):
         One simulation (arrays in SI units).
     fig : matplotlib Figure, optional
         Figure to draw in (its axes are added); default a new one.
+    load_label : str
+        Name of the applied excitation in the legends ("force", "base acceleration").
 
     Returns
     -------
@@ -266,6 +276,8 @@ def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = No
         Its modes.
     n : int, optional
         Draw only the first n modes.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when omitted.
 
     Returns
     -------
@@ -297,6 +309,8 @@ def pole_map_plot(poles, ax=None, *, highlight: int | None = None):
         Poles of a damped system (:func:`febeam.poles`).
     highlight : int, optional
         1-based mode to mark as the target.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when omitted.
 
     Returns
     -------
@@ -341,6 +355,8 @@ def convergence_plot(n_elements, omega, omega_exact, ax=None, *, expected_rate: 
     expected_rate : float, optional
         Theoretical order to draw as a reference slope (4 for Hermite cubics
         with consistent mass).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure is made when omitted.
 
     Returns
     -------

@@ -342,6 +342,10 @@ def log_series(rec, entity: str, t: np.ndarray, values: np.ndarray, *, name: str
         Values (float64, stored exactly).
     name : str
         Series name shown in the legend (with its unit).
+    color : sequence of int
+        RGB colour of the line, 0-255.
+    width : float
+        Line width [UI points].
     """
     import rerun as rr
 
@@ -441,6 +445,14 @@ def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale
     frame_dt : float, optional
         Time between frames [s] (rounded to a multiple of the time step);
         default: frames spread evenly over the record.
+    rec : rerun.RecordingStream
+        Recording to log into.
+    system : LinearSystem
+        The beam system (its mesh gives the node positions).
+    trace : Trace
+        Simulated response carrying the deflection frames.
+    origin : str
+        Entity path under which the beam is logged.
 
     Returns
     -------
@@ -541,6 +553,12 @@ def default_blueprint(keys: Sequence[str] = (), *, modes: bool = True, beam: boo
     ----------
     keys : sequence of str
         Trace keys (:func:`omega_i_key`), one FRF tab each.
+    modes : bool
+        Include the mode-shape view.
+    beam : bool
+        Include the 3D view of the beam.
+    frf : bool
+        Include the FRF view.
     """
     import rerun.blueprint as rrb
 
@@ -703,6 +721,10 @@ def record_modes(system: LinearSystem, modal, path: str | os.PathLike, *, poles=
         Output .rrd file.
     poles : PoleResult, optional
         For ζ and ωi* in the labels and summary.
+    spawn : bool
+        Also open a viewer when one can start (never blocks on a headless machine).
+    recording_id : str, optional
+        Rerun recording id (default: a fresh one).
     """
     return write_recording(path, system=system, modal=modal, poles=poles,
                            summary=modes_summary(system, modal, poles), spawn=spawn, recording_id=recording_id)
@@ -721,6 +743,8 @@ def trace_from_transient(result, *, output: str | None = None, omega_i: float | 
     omega_i : float, optional
         Decay exponent of the excitation [rad/s] (default: ``result.shift``).
         When ``result.shift`` is nonzero its outputs hold z; x = e^(-shift t) z.
+    load_unit : str
+        Unit of the applied excitation, for labels ("N" or "m/s^2").
     """
     t = np.asarray(result.t, dtype=float)
     names = list(result.outputs)

@@ -109,6 +109,10 @@ def line_strips(path: str | os.PathLike, entity: str, timeline: str | None = "fr
     ----------
     timeline : str or None
         Timeline of an animated entity; ``None`` reads the static rows.
+    path : str or PathLike
+        The .rrd file.
+    entity : str
+        Entity path of the line strips.
 
     Returns
     -------
