@@ -40,7 +40,7 @@ _DTFT_BLOCK = 2**22  # samples x frequencies per block of the direct DTFT
 
 
 # --------------------------------------------------------------------- helpers
-def time_grid(t) -> tuple[float, float, int]:
+def grid_spacing(t) -> tuple[float, float, int]:
     """Check that ``t`` is a uniform, increasing time grid; return ``(t0, dt, n)``.
 
     Parameters
@@ -316,7 +316,7 @@ def spectrum(t, x, omega=None, *, method: str = "auto", window=None, n_fft: int 
     same sum on :math:`\\omega_k = \\omega_0 + k\\,\\delta\\omega`.
     """
     _checks.one_of("method", method, METHODS, AnalysisError)
-    t0, dt, n = time_grid(t)
+    t0, dt, n = grid_spacing(t)
     x = _signal("x", x, n)
     w, wname = _window(window, n)
     xw = x * w
@@ -388,7 +388,7 @@ def frf(t, load, response, omega_i: float = 0.0, omega=None, *, method: str = "a
                                {\\sum_n w_n e^{\\Omega t_n} F_n e^{-i\\omega t_n}}.
     """
     omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
-    time_grid(t)
+    grid_spacing(t)
     z = target_signal(t, response, omega_i)
     f = target_signal(t, load, omega_i)
     Z = spectrum(t, z, omega, method=method, window=window, n_fft=n_fft)
@@ -426,7 +426,7 @@ def drive_amplitude(t, signal, omega0, *, window=None, bin: str = "exact") -> np
         amplitude F0 this is the magnification factor beta of eq. 3-3.
     """
     _checks.one_of("bin", bin, ("exact", "nearest"), AnalysisError)
-    _, dt, n = time_grid(t)
+    _, dt, n = grid_spacing(t)
     w0 = _frequencies(omega0, dt)
     if bin == "nearest":
         df = 2 * np.pi / (n * dt)
