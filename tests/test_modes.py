@@ -155,3 +155,18 @@ def test_flexibility_needs_a_beam():
     s = chain([1.0] * 20, [1.0] * 20)
     with pytest.raises(AnalysisError, match=r"method='flexibility' needs a beam system"):
         modes(s, 3, method="flexibility")
+
+
+@pytest.mark.slow
+def test_eigen_accuracy_benchmark_quick_runs_and_meets_its_target(tmp_path):
+    """validation/benchmarks/eigen_accuracy.py --quick: every mesh within max(1e-8, discretisation error)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from validation.benchmarks import eigen_accuracy
+
+    assert eigen_accuracy.main(["--quick", "--limit", "0", "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "eigen_accuracy.md").read_text()
+    assert "All meshes within the target: **yes**" in text
+    assert (tmp_path / "eigen_accuracy.png").stat().st_size > 1000
