@@ -8,10 +8,8 @@ target signals z = e^(omega_i t) x and f = e^(omega_i t) F (section 2.2, eqs.
 4-2 to 4-4).  It returns one immutable :class:`RunResult`; writing files and
 drawing are the CLI's and :mod:`febeam.viz`'s business.
 
-The transient response comes from :func:`febeam.transient.simulate` when that
-engine is installed, else from the exact state-space modal solution below
-(:func:`modal_response`), which is exact to round-off for loads that are
-linear between samples and otherwise second-order accurate in dt.
+The transient responses come from :func:`febeam.transient.simulate` (exact
+modal superposition, integrated in the z frame of the transformed equation).
 """
 
 from __future__ import annotations
@@ -22,14 +20,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.signal
 
 from . import _checks
 from .errors import AnalysisError
 from .modal import ModalResult, PoleResult, modes, poles
 from .progress import track
+from .signals import ComplexFrequency, Signal, T, ToneBurst
 from .system import LinearSystem
+from .transient import BaseExcitation, Output, PointForce, TransientResult, simulate, time_grid
 
 
 # ------------------------------------------------------------------ results
@@ -63,8 +61,9 @@ class Simulation:
         Q_eff of the target mode's peak; None when it could not be estimated.
     qeff_note : str
         Why Q_eff is missing or unreliable ("" when fine).
-    engine : str
-        What computed the response.
+    transient : TransientResult
+        The z-frame simulation the response comes from (its output
+        ``"response"`` is ``z``; method, parameters and cost counters).
     """
 
     omega_i: float
@@ -79,7 +78,7 @@ class Simulation:
     H: np.ndarray
     qeff: object | None
     qeff_note: str
-    engine: str
+    transient: TransientResult
 
     @property
     def q_eff(self) -> float | None:
@@ -88,7 +87,8 @@ class Simulation:
 
     def __repr__(self) -> str:
         q = "n/a" if self.qeff is None else f"{self.q_eff:.5g}"
-        return f"Simulation(omega_i={self.omega_i:.5g} rad/s, {len(self.t)} samples, Q_eff={q}, engine={self.engine!r})"
+        return (f"Simulation(omega_i={self.omega_i:.5g} rad/s, {len(self.t)} samples, Q_eff={q}, "
+                f"method={self.transient.method!r})")
 
 
 @dataclass(frozen=True, eq=False)
@@ -165,136 +165,40 @@ class RunResult:
                 f"omega_i*={self.omega_i_star:.4g} rad/s, Q_eff by omega_i {{{qs}}})")
 
 
-# ------------------------------------------------------------------ loads
-def _point_vector(system: LinearSystem, at) -> tuple[np.ndarray, float | None, str]:
-    """Vector c with value = c @ u at a location; its position [m] (for pictures); a description."""
+# ------------------------------------------------------------ locations
+def _describe(system: LinearSystem, at) -> tuple[float | None, str]:
+    """Position along the structure [m] (for pictures; the DOF number on a chain) and a name of a location.
+
+    ``at`` is ``"tip"``, a DOF label or a position along a beam [m], as
+    :class:`febeam.transient.Output` and :class:`febeam.transient.PointForce`
+    accept it (they also check it).
+    """
     if isinstance(at, str):
         if at == "tip":
             if system.mesh is not None:
-                L = float(system.mesh.node_x[-1])
-                return _beam_point_vector(system, L), L, "tip"
-            at = system.dof_labels[-1]
-        c = np.zeros(system.n_dof)
+                return float(system.mesh.node_x[-1]), "tip"
+            return float(system.n_dof), "tip"
         k = system.dof(at)
-        c[k] = 1.0
-        pos = float(k + 1) if system.mesh is None else None
-        return c, pos, at
+        return (float(k + 1) if system.mesh is None else None), at
     x = float(at)
-    return _beam_point_vector(system, x), x, f"w at x = {x:g} m"
+    return x, f"w at x = {x:g} m"
 
 
-def _beam_point_vector(system: LinearSystem, x: float) -> np.ndarray:
-    """Hermite weights c with w(x) = c @ u (also the consistent load vector of a unit point force)."""
-    from .beam.elements import shape_functions
+def _node_outputs(system: LinearSystem) -> list[Output]:
+    """Displacement outputs at the points of :func:`febeam.viz.shapes.node_positions`.
 
-    mesh = system.mesh
-    if mesh is None:
-        raise AnalysisError(f"system {system.name!r} has no beam mesh; name a DOF instead of a position")
-    if not -1e-12 <= x - mesh.node_x[0] <= mesh.length * (1 + 1e-12):
-        raise AnalysisError(f"position must lie on the beam, 0 <= x <= {mesh.length} m, got {x!r}")
-    e = int(np.clip(np.searchsorted(mesh.node_x, x, side="right") - 1, 0, mesh.n_elements - 1))
-    h = mesh.h[e]
-    N = shape_functions(np.array([np.clip((x - mesh.node_x[e]) / h, 0.0, 1.0)]), h)[0]
-    c = np.zeros(system.n_dof)
-    for a, k in enumerate((mesh.dof_map[e, 0], mesh.dof_map[e, 1], mesh.dof_map[e + 1, 0], mesh.dof_map[e + 1, 1])):
-        if k >= 0:
-            c[k] += N[a]
-    return c
-
-
-def _signal_values(kind: str, t: np.ndarray, amplitude: float, omega0: float, cycles: int) -> np.ndarray:
-    """Target excitation f(t) (no decay): the burst of eq. expt_force or a sine (eq. 3-1)."""
-    if kind == "burst":
-        T_burst = cycles * math.pi / omega0
-        on = (t >= 0) & (t <= T_burst)
-        return np.where(on, amplitude * np.sin(omega0 * t / cycles) * np.sin(omega0 * t), 0.0)
-    return amplitude * np.sin(omega0 * t)
-
-
-# ------------------------------------------------------- the fallback engine
-def _foh_weights(lam: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Exact first-order-hold discretisation of y' = lam y + u: (p, g0, g1) with
-    y[k+1] = p y[k] + g0 u[k] + g1 u[k+1]."""
-    a = lam * h
-    p = np.exp(a)
-    small = np.abs(a) < 1e-3
-    a_s = np.where(small, 1.0, a)
-    total = np.where(small, h * (1 + a / 2 + a**2 / 6 + a**3 / 24), np.expm1(a_s) / np.where(small, 1.0, lam))
-    g1 = np.where(small, h * (0.5 + a / 6 + a**2 / 24 + a**3 / 120),
-                  (np.expm1(a_s) - a_s) / np.where(small, 1.0, lam * a_s))
-    return p, total - g1, g1
-
-
-def state_modes(system: LinearSystem) -> tuple[np.ndarray, np.ndarray]:
-    """Eigenvalues (2 n_dof,) and eigenvectors (2 n_dof, 2 n_dof) of the state matrix
-    ``A = [[0, I], [-M^-1 K, -M^-1 C]]`` (dense)."""
-    n = system.n_dof
-    M, K, C = system.dense("M"), system.dense("K"), system.dense("C")
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
-    return sla.eig(A)
-
-
-def modal_response(system: LinearSystem, b: np.ndarray, t: np.ndarray, f: np.ndarray, c_out: np.ndarray,
-                   *, shift: float = 0.0, c_frames: np.ndarray | None = None,
-                   frame_index: np.ndarray | None = None, basis=None) -> tuple[np.ndarray, np.ndarray | None]:
-    """Response from rest of ``M q'' + C q' + K q = b g(t)`` by exact state-space modal superposition.
-
-    Parameters
-    ----------
-    system : LinearSystem
-        Any damped or undamped system (general C allowed); dense eigensolve of
-        size 2 n_dof.
-    b : ndarray, shape (n_dof,)
-        Spatial load vector [N per unit of g].
-    t : ndarray, shape (n_t,)
-        Uniform times from 0 [s].
-    f : ndarray, shape (n_t,)
-        Load in the integrated frame: g(t) itself when ``shift = 0``, else the
-        target load e^(shift t) g(t).
-    c_out : ndarray, shape (n_dof,)
-        Output row: the result is ``c_out @ q``.
-    shift : float
-        Omega [rad/s]: integrate ``z = e^(Omega t) q`` (eigenvalues lam + Omega).
-    c_frames : ndarray, shape (n_points, n_dof), optional
-        Further output rows, evaluated only at ``t[frame_index]``.
-    basis : (ndarray, ndarray), optional
-        :func:`state_modes` of ``system``, to reuse across calls.
-
-    Returns
-    -------
-    y : ndarray, shape (n_t,)
-        ``c_out @ q`` (or ``c_out @ z`` when shifted).
-    frames : ndarray, shape (n_frames, n_points) or None
-
-    Notes
-    -----
-    With the state ``s = (q, q')``, ``s' = A s + B g``, ``A = V diag(lam) V^-1``,
-    each modal coordinate obeys ``y_j' = lam_j y_j + (V^-1 B)_j g``; in the z
-    frame ``lam_j -> lam_j + Omega`` (the transformed equation of section 2.5).
-    Each is advanced by its exact first-order-hold recursion (a two-tap IIR filter).
+    Beam nodes (supported ones read 0) or, on a chain, every DOF.
     """
-    n = system.n_dof
-    lam, V = state_modes(system) if basis is None else basis
-    lam = lam + shift
-    Bs = np.concatenate([np.zeros(n), np.linalg.solve(system.dense("M"), b)])
-    beta = np.linalg.solve(V, Bs.astype(complex))
-    h = float(t[1] - t[0])
-    p, g0, g1 = _foh_weights(lam, h)
-    out_w = np.concatenate([c_out, np.zeros(n)]) @ V
-    y = np.zeros(len(t))
-    frames = None
-    if c_frames is not None and frame_index is not None:
-        Cf = np.hstack([c_frames, np.zeros_like(c_frames)]) @ V  # (n_points, 2n)
-        frames = np.zeros((len(frame_index), c_frames.shape[0]))
-    fz = np.asarray(f, dtype=float)
-    for j in range(2 * n):
-        if beta[j] == 0:
-            continue
-        yj = scipy.signal.lfilter([g1[j] * beta[j], g0[j] * beta[j]], [1.0, -p[j]], fz)
-        y += (out_w[j] * yj).real
-        if frames is not None:
-            frames += np.outer(yj[frame_index], Cf[:, j]).real
-    return y, frames
+    if system.mesh is not None:
+        return [Output(float(x), name=f"node_{i}") for i, x in enumerate(system.mesh.node_x)]
+    return [Output(label, name=f"node_{i}") for i, label in enumerate(system.dof_labels)]
+
+
+def _target_signal(kind: str, amplitude: float, omega0: float, cycles: int) -> Signal:
+    """Target excitation f(t) (no decay): the burst of eq. expt_force, or a sine (eq. 3-1)."""
+    if kind == "burst":
+        return ToneBurst(amplitude, omega0, cycles)
+    return ComplexFrequency(amplitude, omega0)
 
 
 # ----------------------------------------------------------------- running
@@ -323,8 +227,7 @@ def _frf_band(omega0: float, cycles: int, signal: str, omega_r: float, duration:
 
 def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | None = None,
                    dt: float | None = None, n_modes: int | None = None, animate: bool = True,
-                   max_frames: int = 3000, frames_per_cycle: int = 16, engine: str = "auto",
-                   progress: bool | None = None) -> RunResult:
+                   max_frames: int = 3000, frames_per_cycle: int = 16, progress: bool | None = None) -> RunResult:
     """Run the experiment a model file describes.
 
     Parameters
@@ -347,9 +250,6 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
         Most animation frames.
     frames_per_cycle : int
         Animation frames per period of omega0.
-    engine : {"auto", "modal"}
-        ``"auto"``: :func:`febeam.transient.simulate` when available, else the
-        exact modal solution; ``"modal"``: always the latter.
     progress : bool, optional
         Show a progress bar (default: when stderr is a terminal).
 
@@ -362,10 +262,17 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
     For each omega_i the applied load is F(t) = e^(-omega_i t) f(t), with f
     the burst :math:`F_0 \\sin(\\omega_0 t/N)\\sin(\\omega_0 t)` on
     :math:`0 \\le t \\le N\\pi/\\omega_0` (eq. expt_force) or the sine
-    :math:`F_0\\sin\\omega_0 t` (eq. 3-1); the FRF is
-    :math:`H = Z(\\omega)/F(\\omega)` of the target signals (eq. 4-4 read as
-    :math:`|Z/F_a|`) and Q_eff = omega_p / delta_omega (eq. 2-5), read on
-    the target mode's peak.
+    :math:`F_0\\sin\\omega_0 t` (eq. 3-1).  The response is computed by
+    :func:`febeam.transient.simulate` with the exact modal integrator in the
+    transformed frame of section 2.2 (``shift = omega_i``),
+
+    .. math:: M\\ddot z + (C - 2\\omega_i M)\\dot z + (K - \\omega_i C + \\omega_i^2 M) z = f(t),
+
+    so that the target response z = e^(omega_i t) x comes out directly (no
+    product of a huge exponential and a tiny response) and x = e^(-omega_i t) z.
+    The FRF is :math:`H = Z(\\omega)/F(\\omega)` of the target signals z and f
+    (eqs. 4-2 to 4-4, eq. 4-4 read as :math:`|Z/F_a|`), and
+    Q_eff = omega_p / delta_omega (eq. 2-5), read on the target mode's peak.
     """
     from . import qeff as qeff_mod
     from . import spectral
@@ -373,7 +280,6 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
     exp = getattr(model, "experiment", None)
     if exp is None:
         raise AnalysisError(f"model {model.name!r} has no [experiment] table: nothing to run")
-    _checks.one_of("engine", engine, ("auto", "modal"), AnalysisError)
     system = model.system
     duration = exp.duration if duration is None else _checks.positive("duration", duration, AnalysisError)
     dt = exp.dt if dt is None else _checks.positive("dt", dt, AnalysisError)
@@ -393,31 +299,26 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
     wr_star = float(pol.omega_r[j - 1])
     omegas = _resolve_omega_i(exp.omega_i, wi_star, omega_i)
     if max(omegas) * duration > 700:
-        raise AnalysisError(f"omega_i * duration = {max(omegas) * duration:.4g} overflows e^(omega_i t); "
+        raise AnalysisError(f"omega_i * duration = {max(omegas) * duration:.4g}: the physical signals "
+                            f"x = e^(-omega_i t) z and F underflow below 1e-304 of their target values; "
                             f"shorten the record to <= {700 / max(omegas):.4g} s")
 
-    t = np.arange(int(round(duration / dt)) + 1) * dt
+    t = time_grid(duration, dt)
     if exp.excitation == "base":
-        b = -(system.M @ system.base_influence)
-        where, load_pos = "base (supports)", 0.0
-        load_unit = "m/s^2"
+        where, load_pos, load_unit = "base (supports)", 0.0, "m/s^2"
     else:
         at = exp.position if exp.position is not None else exp.dof
-        b, load_pos, where = _point_vector(system, at)
+        load_pos, where = _describe(system, at)
         load_unit = "N"
-    c_out, out_pos, out_name = _point_vector(system, exp.output)
-    frame_index = None
-    c_frames = None
+    out_pos, out_name = _describe(system, exp.output)
+    output = Output(exp.output, name="response")
+    frame_t = nodes = None
     if animate:
         stride = max(1, int(round(2 * math.pi / exp.omega0 / frames_per_cycle / dt)))
         frame_index = np.arange(0, len(t), stride)[:max_frames]
-        if system.mesh is not None:
-            idx = system.mesh.dof_map[:, 0]
-            c_frames = np.zeros((len(idx), system.n_dof))
-            held = idx >= 0
-            c_frames[np.flatnonzero(held), idx[held]] = 1.0
-        else:
-            c_frames = np.eye(system.n_dof)
+        if len(frame_index) >= 2:
+            frame_t = t[frame_index]
+            nodes = _node_outputs(system)
     lo, hi = _frf_band(exp.omega0, exp.cycles, exp.signal, wr_star, duration)
     hi = min(hi, 0.9 * math.pi / dt)
     step = 2 * math.pi / duration / 16
@@ -429,17 +330,22 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
     if not lo < wr_star < hi:
         notes.append(f"the target mode's omega_r* = {wr_star:.5g} rad/s lies outside the burst's band "
                      f"{lo:.5g}..{hi:.5g} rad/s: move omega0 closer to it")
-    f_target = _signal_values(exp.signal, t, exp.amplitude, exp.omega0, exp.cycles)
+    f_signal = _target_signal(exp.signal, exp.amplitude, exp.omega0, exp.cycles)
+    f_target = f_signal(t)
     sims = []
-    basis = state_modes(system)
     for wi in track(omegas, desc="simulate", show=progress):
-        z, frames = modal_response(system, b, t, f_target, c_out, shift=wi, c_frames=c_frames,
-                                   frame_index=frame_index, basis=basis)
-        decay = np.exp(-wi * t)
-        x = decay * z
-        load = decay * f_target
-        w_frames = None if frames is None else frames * decay[frame_index][:, None]
-        H = spectral.frf(t, load, x, wi, omega=omega_grid)
+        applied = T(f_signal, wi)  # F(t) = e^(-omega_i t) f(t)
+        load = BaseExcitation(applied) if exp.excitation == "base" else PointForce(applied, at=at)
+        res = simulate(system, load, t, method="exact", outputs=[output], shift=wi, progress=f"omega_i = {wi:g}")
+        z = res["response"]
+        x = np.exp(-wi * t) * z
+        w_frames = frame_index_kept = None
+        if frame_t is not None:
+            fr = simulate(system, load, frame_t, method="exact", outputs=nodes, shift=wi, progress="frames")
+            w_frames = np.exp(-wi * frame_t)[:, None] * np.column_stack([fr[o.name] for o in nodes])
+            frame_index_kept = frame_index
+        # H = Z / F of the target signals, straight from the z frame (omega_i = 0: nothing to undo).
+        H = spectral.frf(t, f_target, z, 0.0, omega=omega_grid)
         note = ""
         q = None
         if exp.signal == "burst":
@@ -456,9 +362,9 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
                     "Q_eff; sweep omega0 (`febeam sweep`)")
         if note:
             notes.append(f"omega_i = {wi:g} rad/s: {note}")
-        sims.append(Simulation(omega_i=wi, t=t, x=x, load=load, z=z, f=f_target, w_frames=w_frames,
-                               frame_index=frame_index, omega=H.omega, H=H.H, qeff=q, qeff_note=note,
-                               engine="modal-exact"))
+        sims.append(Simulation(omega_i=wi, t=t, x=x, load=res.load, z=z, f=f_target, w_frames=w_frames,
+                               frame_index=frame_index_kept, omega=H.omega, H=H.H, qeff=q, qeff_note=note,
+                               transient=res))
     excitation = {
         "kind": exp.excitation, "where": where, "load_position": load_pos, "load_unit": load_unit,
         "signal": exp.signal, "omega0": exp.omega0, "cycles": exp.cycles, "amplitude": exp.amplitude,

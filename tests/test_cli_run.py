@@ -33,8 +33,12 @@ def test_run_writes_every_output_and_refuses_to_overwrite(tmp_path, capsys, monk
     assert all(row["q_eff"] > 0 for row in summary["qeff"])
     data = np.load(out / "timeseries.npz")
     assert data["t"][-1] == 1.0
-    np.testing.assert_allclose(data["z_omega_i_7"], np.exp(7.0 * data["t"]) * data["x_omega_i_7"], rtol=1e-9,
-                               atol=1e-18)
+    t = data["t"]
+    np.testing.assert_allclose(data["z_omega_i_7"], np.exp(7.0 * t) * data["x_omega_i_7"], rtol=1e-9, atol=1e-18)
+    # the applied load is the paper's decayed burst, F0 e^(-wi t) sin(w0 t / N) sin(w0 t) on 0 <= t < N pi / w0
+    burst = np.where(t < 24 * np.pi / 534.1, 20.0 * np.sin(534.1 * t / 24) * np.sin(534.1 * t), 0.0)
+    np.testing.assert_allclose(data["f_omega_i_7"], burst, atol=1e-12)
+    np.testing.assert_allclose(data["F_omega_i_7"], np.exp(-7.0 * t) * burst, atol=1e-12)
     paths = rrd_read.entity_paths(out / "run.rrd")
     assert "/response/x/omega_i_3" in paths and "/modes/mode_6" in paths
     assert len(meshio.read(out / "modes.vtu").points) == 41
@@ -54,6 +58,19 @@ def test_run_on_a_chain_with_a_continuous_drive(tmp_path, capsys):
     assert summary["omega_i_star"] == 5.0 or abs(summary["omega_i_star"] - 5.0) < 1e-9
     assert summary["qeff"][0]["q_eff"] is None and "sweep" in summary["qeff"][0]["note"]
     assert (out / "envelope.png").exists()
+    # the written series against closed forms: m x'' + c x' + k x = F0 sin(w t) from rest at omega_i = 0,
+    # and at omega_i* = c / 2m the undamped z frame, z'' + (k/m - omega_i*^2) z = F0 sin(w t) / m
+    data = np.load(out / "timeseries.npz")
+    t, w = data["t"], 99.87
+    wn, zeta = 100.0, 0.05
+    wd = wn * np.sqrt(1 - zeta**2)
+    D = (1e4 - w * w) ** 2 + (10.0 * w) ** 2
+    a, b = (1e4 - w * w) / D, -10.0 * w / D
+    x0 = a * np.sin(w * t) + b * np.cos(w * t) + np.exp(-zeta * wn * t) * (-b * np.cos(wd * t)
+                                                                           + (-a * w - zeta * wn * b) / wd * np.sin(wd * t))
+    np.testing.assert_allclose(data["x_omega_i_0"], x0, rtol=0, atol=1e-9 * np.abs(x0).max())
+    z5 = (np.sin(w * t) - (w / wd) * np.sin(wd * t)) / (wd**2 - w**2)
+    np.testing.assert_allclose(data["z_omega_i_5"], z5, rtol=0, atol=1e-9 * np.abs(z5).max())
 
 
 def test_run_errors_are_one_line(tmp_path, capsys):

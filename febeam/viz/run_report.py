@@ -121,13 +121,15 @@ def run_figures(run, folder: str | os.PathLike) -> dict[str, Path]:
 
 
 def _row(run, which: str) -> np.ndarray:
-    from ..experiment import _point_vector
+    """Output row c (response = c @ u) or load vector b of the run; a unit point force's b equals
+    the displacement row at its point (the consistent load vector N(x)^T)."""
+    from ..transient import Output
 
     ex = run.excitation
     if which == "output":
         spec = ex["output"] if ex["output"] in run.system.dof_labels or ex["output"] == "tip" else ex["output_position"]
-        return _point_vector(run.system, spec)[0]
+        return Output(spec).resolve(run.system)[1]
     if ex["kind"] == "base":
         return -(run.system.M @ run.system.base_influence)
-    spec = ex["where"] if ex["where"] in run.system.dof_labels else ex["load_position"]
-    return _point_vector(run.system, spec)[0]
+    spec = ex["where"] if ex["where"] in run.system.dof_labels or ex["where"] == "tip" else ex["load_position"]
+    return Output(spec).resolve(run.system)[1]
