@@ -49,3 +49,85 @@ def test_bad_options_exit_2_with_one_line(capsys):
     assert "omega-i" in err and err.count("\n") == 1
     assert main(["simulate", "models/sdof.toml", "--out", "x.txt", "--duration", "0.01"]) == 2
     assert ".npz or .csv" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ --rerun
+def _headless(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+
+
+def test_rerun_recording_of_the_z_frame_matches_the_closed_forms(tmp_path, capsys, monkeypatch):
+    # sdof.toml at omega_i* = c / 2m = 5 rad/s: the z frame is undamped, z'' + wd^2 z = F0 sin(w t) / m,
+    # wd^2 = k/m - omega_i*^2 (section 2.2); x = e^(-5 t) z, F = e^(-5 t) sin(w t), f = sin(w t)
+    from febeam.viz import rrd_read
+
+    _headless(monkeypatch)
+    path = tmp_path / "sdof.rrd"
+    assert main(["simulate", "models/sdof.toml", "--rerun", str(path), "--spawn", "--json"]) == 0
+    cap = capsys.readouterr()
+    assert "not starting a Rerun viewer" in cap.err
+    summary = json.loads(cap.out)
+    assert summary["rerun"]["path"] == str(path) and summary["rerun"]["spawned"] is False
+    key = "omega_i_5"
+    paths = rrd_read.entity_paths(path)
+    assert {f"/response/x/{key}", f"/response/z/{key}", f"/excitation/F/{key}", f"/excitation/f/{key}",
+            f"/beam/deflection/{key}"} <= set(paths)
+    w, wi = 99.87, 5.0
+    wd = math.sqrt(1e4 - wi**2)
+    t, z = rrd_read.scalars(path, f"/response/z/{key}")
+    assert len(t) == 10001 and t[-1] == pytest.approx(1.0)
+    z_exact = (np.sin(w * t) - (w / wd) * np.sin(wd * t)) / (wd**2 - w**2)
+    assert np.abs(z - z_exact).max() < 1e-9 * np.abs(z_exact).max()
+    _, x = rrd_read.scalars(path, f"/response/x/{key}")
+    assert np.abs(x - np.exp(-wi * t) * z_exact).max() < 1e-9 * np.abs(z_exact).max()
+    _, F = rrd_read.scalars(path, f"/excitation/F/{key}")
+    _, f = rrd_read.scalars(path, f"/excitation/f/{key}")
+    np.testing.assert_allclose(F, np.exp(-wi * t) * np.sin(w * t), atol=1e-14)
+    np.testing.assert_allclose(f, np.sin(w * t), atol=1e-12)
+    # the recording's peak of x is the JSON summary's (eq. 2-18 peak of the physical frame)
+    assert np.abs(x).max() == pytest.approx(summary["outputs"]["x1_displacement"]["peak"], rel=1e-9)
+
+
+def test_rerun_animates_the_beam_with_the_recorded_tip(tmp_path, capsys):
+    from febeam.viz import rrd_read
+
+    path, npz = tmp_path / "al.rrd", tmp_path / "al.npz"
+    assert main(["simulate", "models/aluminium.toml", "--omega-i", "0", "--duration", "0.05", "--dt", "1e-4",
+                 "--rerun", str(path), "--out", str(npz)]) == 0
+    capsys.readouterr()
+    key = "omega_i_0"
+    t, x = rrd_read.scalars(path, f"/response/x/{key}")
+    with np.load(npz) as d:
+        np.testing.assert_array_equal(x, d["tip_displacement"])  # omega_i = 0: the same simulation
+        np.testing.assert_allclose(t, d["t"], rtol=0, atol=1e-12)  # the time column is stored in ns
+    assert len(t) == 501
+    _, z = rrd_read.scalars(path, f"/response/z/{key}")
+    np.testing.assert_array_equal(z, x)
+    frames, strips = rrd_read.line_strips(path, f"/beam/deflection/{key}")
+    scale = rrd_read.static_values(path, "/beam/deflection", "deflection_scale")[0]
+    assert strips.shape[0] == len(frames) and len(frames) > 1
+    assert strips[0, 0, 0] == 0.0 and strips[0, -1, 0] == pytest.approx(0.132)  # clamp to tip [m]
+    tf, _ = rrd_read.line_strips(path, f"/beam/deflection/{key}", timeline="time")
+    k = np.searchsorted(t, tf - 1e-9)
+    np.testing.assert_allclose(strips[:, -1, 2] / scale, x[k], rtol=0, atol=1e-6 * np.abs(x).max())
+    np.testing.assert_array_equal(strips[:, 0, 2], 0.0)  # the clamped end does not move
+
+
+def test_rerun_without_room_for_the_field_records_the_series_only(tmp_path, capsys, monkeypatch):
+    from febeam.cli import simulate as sim_cli
+    from febeam.viz import rrd_read
+
+    monkeypatch.setattr(sim_cli, "FIELD_LIMIT", 10)
+    path = tmp_path / "acr.rrd"
+    assert main(["simulate", "models/acrylic.toml", "--duration", "0.02", "--rerun", str(path)]) == 0
+    assert "no animation" in capsys.readouterr().err
+    paths = rrd_read.entity_paths(path)
+    assert not [p for p in paths if p.startswith("/beam/deflection/")]
+    assert any(p.startswith("/response/z/") for p in paths)
+
+
+def test_spawn_without_rerun_is_refused(capsys):
+    assert main(["simulate", "models/sdof.toml", "--spawn"]) == 2
+    err = capsys.readouterr().err
+    assert "--rerun" in err and err.count("\n") == 1

@@ -6,6 +6,15 @@ columns ``t`` [s], ``load`` (the applied excitation F(t): force [N], or base
 acceleration [m/s^2] under ``--base``) and one per output (e.g.
 ``tip_displacement`` [m]); CSV files start with ``# key = value`` metadata
 lines, npz files hold the same metadata as 0-d arrays.
+
+``--rerun PATH`` also writes a Rerun recording (.rrd) of the first output
+point: x(t), the target response z(t) = e^(omega_i t) x(t), the applied F(t)
+and the target f(t), and the animated structure when the displacement field
+fits in memory.  When omega_i != 0 the recording integrates the transformed
+system (``shift = omega_i``, section 2.2), so that z is computed directly and
+x = e^(-omega_i t) z; with the exact method that equals the series of
+``--out`` to round-off, with a step-by-step method to within its
+discretisation error.  ``--spawn`` also opens a viewer when one can start.
 """
 
 from __future__ import annotations
@@ -13,6 +22,7 @@ from __future__ import annotations
 import argparse
 import io
 import math
+import sys
 
 import numpy as np
 
@@ -47,7 +57,17 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--dt", type=float, help="time step [s]")
     parser.add_argument("--method", choices=tuple(METHODS), default="exact", help="integrator (default exact)")
     parser.add_argument("--out", metavar="PATH", help="write the time series to PATH (.npz or .csv)")
+    parser.add_argument("--rerun", metavar="PATH", help="write a Rerun recording (.rrd) of x, z, F, f at the first "
+                        "output point and the animated structure")
+    parser.add_argument("--spawn", action="store_true",
+                        help="with --rerun: also open a Rerun viewer, when a display and the 'rerun' executable "
+                        "are available")
     add_json_arg(parser)
+
+
+#: Largest displacement field (n_t * n_dof values) kept for the animation of ``--rerun``
+#: (with velocity and acceleration, 3 x 8 bytes each: 300 MB).
+FIELD_LIMIT = 12_500_000
 
 
 def _location(text: str):
@@ -111,7 +131,16 @@ def run(args: argparse.Namespace) -> int:
     frame = "absolute" if args.absolute else "relative"
     outputs = [Output(p, args.quantity, frame) for p in points]
     t = time_grid(duration, dt)
-    res = simulate(model.system, load_, t, method=args.method, outputs=outputs, progress=f"simulate {model.name}")
+    if args.spawn and not args.rerun:
+        raise ModelError("--spawn needs --rerun PATH (the recording to show)")
+    animate = bool(args.rerun) and len(t) * model.system.n_dof <= FIELD_LIMIT
+    if args.rerun and not animate:
+        print(f"note: no animation in the recording: the displacement field would hold {len(t)} x "
+              f"{model.system.n_dof} values (at most {FIELD_LIMIT}); shorten --duration or raise --dt",
+              file=sys.stderr)
+    reuse = bool(args.rerun) and args.quantity == "displacement" and omega_i == 0.0
+    res = simulate(model.system, load_, t, method=args.method, outputs=outputs, field=animate and reuse,
+                   progress=f"simulate {model.name}")
     meta = {"model": model.name, "excitation": excitation, "signal": signal, "omega0": float(omega0),
             "omega_i": float(omega_i), "cycles": int(cycles), "amplitude": float(amplitude),
             "method": res.method, "dt": float(res.dt), "duration": float(t[-1])}
@@ -119,6 +148,12 @@ def run(args: argparse.Namespace) -> int:
         write_series(args.out, res, meta)
     summary = {"model": model.name, "meta": meta, "outputs": res.summary(),
                "counters": {k: v for k, v in res.counters.items() if isinstance(v, (int, float, str))}}
+    if args.rerun:
+        info = record(args, model.system, load_, t, Output(points[0], "displacement", frame), omega_i,
+                      res if reuse else None, animate, "m/s^2" if excitation == "base" else "N")
+        summary["rerun"] = {"path": str(info.path), "frames": info.n_frames, "spawned": info.spawned}
+        if args.spawn and not info.spawned:
+            print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
     if args.json:
         print_json(summary)
     else:
@@ -127,7 +162,27 @@ def run(args: argparse.Namespace) -> int:
             print(f"  {name}: peak {s['peak']:.6g} at t = {s['t_peak']:.6g} s")
         if args.out:
             print(f"  wrote {args.out}")
+        if args.rerun:
+            print(f"  wrote {args.rerun}")
     return 0
+
+
+def record(args: argparse.Namespace, system, load_, t, output: Output, omega_i: float, res, animate: bool,
+           load_unit: str):
+    """Write the ``--rerun`` recording of ``output``; returns the :class:`~febeam.viz.rerun_log.RecordingInfo`.
+
+    ``res`` (or None) is a physical-frame result of an undecayed load whose
+    first output is the displacement at ``output`` (with the field when
+    ``animate``); otherwise the displacement is simulated again, in the z
+    frame (``shift = omega_i``) so that z = e^(omega_i t) x comes out directly.
+    """
+    from ..viz.rerun_log import record_transient
+
+    if res is None:
+        res = simulate(system, load_, t, method=args.method, outputs=[output], field=animate, shift=omega_i,
+                       progress="simulate (recording)")
+    return record_transient(res, args.rerun, system=system if animate else None, output=next(iter(res.outputs)),
+                            omega_i=omega_i, spawn=args.spawn, load_unit=load_unit)
 
 
 def write_series(path: str, res, meta: dict) -> None:
