@@ -177,7 +177,7 @@ def _describe(system: LinearSystem, at) -> tuple[float | None, str]:
         if at == "tip":
             if system.mesh is not None:
                 return float(system.mesh.node_x[-1]), "tip"
-            return float(system.n_dof), "tip"
+            return float(system.n_dof), system.dof_labels[-1]  # a chain's tip is its last DOF
         k = system.dof(at)
         return (float(k + 1) if system.mesh is None else None), at
     x = float(at)
