@@ -169,3 +169,20 @@ def test_record_transient_from_a_result_object(tmp_path):
     _, zz = rrd_read.scalars(info.path, "/response/z/omega_i_2")
     np.testing.assert_array_equal(zz, z)
     assert "/beam/deflection/omega_i_2" in rrd_read.entity_paths(info.path)
+
+
+def test_trace_refuses_derivatives_of_z():
+    """x' = e^(-W t)(z' - W z): a velocity output of a shifted run cannot be turned into x' alone."""
+    import febeam as fb
+    from febeam.errors import AnalysisError
+    from febeam.viz.rerun_log import trace_from_transient
+
+    sys_ = fb.sdof(1.0, 1e4, 10.0)
+    load = fb.PointForce(fb.ComplexFrequency(1.0, 99.87, 5.0), at="x1")
+    t = fb.time_grid(0.05, 1e-3)
+    res = fb.simulate(sys_, load, t, outputs=[fb.Output("x1", quantity="velocity")], shift=5.0)
+    with pytest.raises(AnalysisError, match="cannot be rebuilt"):
+        trace_from_transient(res)
+    res = fb.simulate(sys_, load, t, outputs=["x1"], shift=5.0)
+    tr = trace_from_transient(res)
+    np.testing.assert_allclose(tr.x * np.exp(5.0 * t), tr.z, rtol=1e-12)

@@ -26,6 +26,7 @@ HELP = "run the model's tone-burst experiment: modes, poles, Q_eff per omega_i, 
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     add_model_arg(parser)
     parser.add_argument("--out", metavar="DIR", help="output folder (default: febeam-out/<model name>)")
     parser.add_argument("--force", action="store_true", help="write into an existing, non-empty output folder")
@@ -87,6 +88,7 @@ def _summary(run, model, files: dict) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run the model's experiment and write the output folder; return the exit code."""
     from ..experiment import run_experiment
 
     model = load(args)

@@ -37,6 +37,7 @@ HELP = "simulate the model's tone burst or complex-frequency drive; write the ti
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of this subcommand on ``parser``."""
     add_model_arg(parser)
     parser.add_argument("--signal", choices=("burst", "cf"), help="sine-windowed N-cycle burst or continuous "
                         "F0 exp(-omega_i t) sin(omega0 t) (default: the model's)")
@@ -96,6 +97,7 @@ def _omega_i(value, model) -> float:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Simulate the model's experiment as the options say; write or print the result; return the exit code."""
     model = load(args)
     ex = model.experiment
 

@@ -742,7 +742,9 @@ def trace_from_transient(result, *, output: str | None = None, omega_i: float | 
         Output name (default: the first).
     omega_i : float, optional
         Decay exponent of the excitation [rad/s] (default: ``result.shift``).
-        When ``result.shift`` is nonzero its outputs hold z; x = e^(-shift t) z.
+        When ``result.shift`` is nonzero its outputs hold z; x = e^(-shift t) z,
+        which holds for displacements only (velocity and acceleration outputs
+        of such a run are refused).
     load_unit : str
         Unit of the applied excitation, for labels ("N" or "m/s^2").
     """
@@ -759,6 +761,12 @@ def trace_from_transient(result, *, output: str | None = None, omega_i: float | 
     loads = np.asarray(result.loads, dtype=float)
     F = loads[:, 0] if loads.ndim == 2 else loads
     u = getattr(result, "displacement", None)
+    if shift and name.endswith(("_velocity", "_acceleration")):
+        # z' is not e^(shift t) x': x' = e^(-shift t) (z' - shift z) needs z as well.
+        raise AnalysisError(
+            f"output {name!r} of a transformed-system run (shift = {shift} rad/s) holds a derivative of z, "
+            "from which x cannot be rebuilt; record a displacement output instead"
+        )
     if shift:
         decay = np.exp(-shift * (t - t[0]))
         x, z = decay * y, (y if wi == shift else None)
