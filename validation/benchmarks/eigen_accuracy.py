@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import multiprocessing as mp
+import os
 import statistics
 import sys
 import time
@@ -189,6 +190,9 @@ def report(rows, law, pole_info, limit) -> str:
         "",
         "`—` / `> limit`: the plain shift-invert solve did not finish within the time limit "
         "(its Lanczos iteration stalls once the factorisation of K is inaccurate).",
+        "",
+        f"Machine load average during the run (1 min, from {len(os.sched_getaffinity(0)) if hasattr(os, 'sched_getaffinity') else os.cpu_count()} "
+        f"usable cores): {os.getloadavg()[0]:.2f} at the end; timings on a shared machine scale with it.",
         "",
         "![error and time against mesh size](eigen_accuracy.png)",
         "",
