@@ -176,6 +176,12 @@ class LinearSystem:
             raise ModelError("M must be symmetric")
         if not _is_symmetric(K):
             raise ModelError("K must be symmetric")
+        diag = M.diagonal()
+        if not np.all(diag > 0):
+            j = int(np.flatnonzero(~(diag > 0))[0])
+            raise ModelError(
+                f"M must be positive definite; its diagonal entry {j} is {float(diag[j])!r} (every DOF needs mass or inertia)"
+            )
         object.__setattr__(self, "M", M)
         object.__setattr__(self, "K", K)
         if self.C is not None:

@@ -68,9 +68,12 @@ def test_bad_mass_kind():
 
 
 def test_point_mass_off_node():
-    beam = Beam.rectangular(**AL, n_elements=40, point_masses=(PointMass(0.01, 1e-3),))
+    # Rejected when the beam is built (and when a refinement moves the nodes away from it).
     with pytest.raises(ModelError, match=r"point mass at x=0.01 m does not lie on a node; nodes are spaced"):
-        beam.system()
+        Beam.rectangular(**AL, n_elements=40, point_masses=(PointMass(0.01, 1e-3),))
+    on_node = Beam.rectangular(**AL, n_elements=66, point_masses=(PointMass(0.01, 1e-3),))
+    with pytest.raises(ModelError, match="does not lie on a node"):
+        on_node.refined(40)
     # on a mesh that has a node there it is accepted
     Beam.rectangular(**AL, n_elements=66, point_masses=(PointMass(0.01, 1e-3),)).system()
 
@@ -103,3 +106,4 @@ def test_point_mass_rules(kw, pattern):
 def test_errors_are_value_errors():
     with pytest.raises(ValueError):
         Beam.rectangular(**{**AL, "length": -1.0})
+

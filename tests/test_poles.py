@@ -208,3 +208,18 @@ def test_validation(kw, pattern):
 def test_mode_index_validation():
     with pytest.raises(AnalysisError, match=r"mode must be in 1..2, got 3"):
         poles(chain([2, 0.5], [600, 3000], [4, 0.4])).mode(3)
+
+
+def test_free_free_returns_n_elastic_poles_on_both_paths():
+    """Rigid-body modes have no pole: asking for 4 poles of a free-free beam gives its 4 elastic modes."""
+    from febeam import Beam
+
+    b = Beam.rectangular(0.132, 20.32e-3, 2.03e-3, 68e9, 2700, n_elements=20, supports=("free", "free"))
+    s = b.system().with_rayleigh(2.0, 1e-7)
+    prop = poles(s, 4)
+    gen = poles(s, 4, method="state-space")
+    assert prop.n_modes == gen.n_modes == 4
+    np.testing.assert_allclose(gen.omega_r, prop.omega_r, rtol=1e-8)
+    np.testing.assert_allclose(gen.omega_i, prop.omega_i, rtol=1e-6)
+    # Elastic free-free modes: beta_1 L = 4.730040744862704 (REFERENCES.md).
+    assert prop.omega_undamped[0] == pytest.approx(b.analytic_frequency(4.730040744862704), rel=1e-5)

@@ -99,3 +99,12 @@ def test_validation(kw, pattern):
 def test_with_rayleigh_rejects_non_finite_coefficients(alpha, beta):
     with pytest.raises(ModelError, match=r"(alpha|beta) must be"):
         _two_dof().with_rayleigh(alpha, beta)
+
+
+def test_mass_without_inertia_on_a_dof_is_rejected():
+    import numpy as np
+
+    from febeam import LinearSystem, ModelError
+
+    with pytest.raises(ModelError, match=r"M must be positive definite; its diagonal entry 1 is 0\.0"):
+        LinearSystem(M=np.diag([1.0, 0.0]), K=np.eye(2))

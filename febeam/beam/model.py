@@ -121,6 +121,7 @@ class Beam:
                 raise ModelError(f"point_masses must hold PointMass objects, got {pm!r}")
             if pm.x > self.length * (1 + 1e-12):
                 raise ModelError(f"point mass x must lie in [0, length={self.length}], got {pm.x}")
+            _node_of(self, pm.x, "point mass")  # on a node of this mesh, or a clear error now
         object.__setattr__(self, "point_masses", pms)
 
     @classmethod

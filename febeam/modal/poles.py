@@ -146,6 +146,9 @@ def _modal_zeta(system: LinearSystem, omega: np.ndarray) -> np.ndarray:
 
 def _proportional(system: LinearSystem, n: int | None, mode_method: str) -> PoleResult:
     res = modes(system, n, method=mode_method)
+    if n is not None and res.n_rigid and n + res.n_rigid <= system.n_dof:
+        # Rigid-body modes have no pole; ask for enough modes to return n elastic ones.
+        res = modes(system, n + res.n_rigid, method=mode_method)
     keep = res.omega > 0
     w = res.omega[keep]
     zeta = _modal_zeta(system, w)
