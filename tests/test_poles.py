@@ -165,15 +165,20 @@ def test_non_proportional_chain_against_determinant_roots():
 
 
 def test_sparse_state_space_path_finds_the_lowest_poles():
-    """1020 DOFs: sparse shift-invert. The poles lie next to the undamped modes, in order.
-    Its accuracy is limited by the factorisation of K (cond ~ n^4): residual ~1e-5 here."""
+    """1020 DOFs: sparse shift-invert through the beam's static solver. The poles lie next to the
+    undamped modes, in order, and are mesh-converged: the same beam on twice the elements gives the
+    same lowest pole (the FE error of omega_1 at 510 elements is ~1e-14). A residual of the assembled
+    QEP is no measure here: it weighs the round-off of K x (cond K ~ n^4), not the pole's error."""
     s = _beam_with_tip_dashpot(510)
     p = poles(s, 5)
     w = modes(s, 6).omega
     np.testing.assert_allclose(np.abs(p.s), w[:5], rtol=1e-3)
-    for j in range(5):
-        assert qep_residual(s, p.s[j], p.shapes[:, j]) < 1e-4
     assert np.all(np.diff(p.omega_r) > 0)
+    fine = poles(_beam_with_tip_dashpot(1020), 2)
+    # omega_r to 1e-6; omega_i (a small number, 7 rad/s) carries the round-off of the
+    # stiffness-proportional part of C, applied as an assembled matrix, to ~1e-5.
+    np.testing.assert_allclose(fine.omega_r, p.omega_r[:2], rtol=1e-6)
+    np.testing.assert_allclose(fine.omega_i, p.omega_i[:2], rtol=1e-5)
 
 
 # -------------------------------------------------------------- result object and validation
@@ -223,3 +228,21 @@ def test_free_free_returns_n_elastic_poles_on_both_paths():
     np.testing.assert_allclose(gen.omega_i, prop.omega_i, rtol=1e-6)
     # Elastic free-free modes: beta_1 L = 4.730040744862704 (REFERENCES.md).
     assert prop.omega_undamped[0] == pytest.approx(b.analytic_frequency(4.730040744862704), rel=1e-5)
+
+
+def test_large_beam_general_path_keeps_low_poles_accurate():
+    """Above the dense limit the state-space path must not lose accuracy through a factorisation of K.
+
+    Mass-proportional damping given as a general C: its poles are known exactly from the
+    proportional path (omega_i* = alpha / 2 for every mode).
+    """
+    from febeam import Beam
+
+    b = Beam.rectangular(0.132, 20.32e-3, 2.03e-3, 68e9, 2700, n_elements=3000)
+    ray = b.system().with_rayleigh(3.0, 0.0)
+    general = ray.with_damping(ray.C)  # same matrix, no damping law attached
+    exact = poles(ray, 3)
+    got = poles(general, 3)
+    assert got.method == "state-space"
+    np.testing.assert_allclose(got.omega_r, exact.omega_r, rtol=1e-9)
+    np.testing.assert_allclose(got.omega_i, 1.5, rtol=1e-6)  # alpha / 2

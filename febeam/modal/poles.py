@@ -18,7 +18,13 @@ Two paths:
   ``omega_r* = omega_j sqrt(1 - zeta_j^2)``;
 * ``"state-space"`` — any (non-proportional) C: the linearised quadratic
   eigenvalue problem ``A y = s B y`` with ``y = (x, s x)``, dense QZ for small
-  systems and sparse shift-invert near the lowest poles for large ones.
+  systems and sparse shift-invert near the lowest poles for large ones.  For
+  large beams the shift-invert goes through the beam's well-conditioned static
+  solver instead of a factorisation of K, so mass-proportional damping and
+  discrete dashpots keep the lowest poles accurate at any mesh size.  A C that
+  holds stiffness-proportional terms as an assembled matrix cannot be applied
+  more accurately than ``eps * cond(K)``; give such damping as Rayleigh
+  (``with_rayleigh``) so that the exact proportional path is taken.
 
 ``"auto"`` takes the proportional path whenever it is exact.
 """
@@ -222,23 +228,60 @@ def _select(s: np.ndarray, vec: np.ndarray, n_dof: int, n: int | None):
     return out_s[order], out_v[:, order]
 
 
+def _beam_inverse_operator(system: LinearSystem):
+    """``y -> A^{-1} B y`` of the pencil, through the beam's well-conditioned static solver.
+
+    With ``A = [[0, I], [-K, -C]]`` and ``B = diag(I, M)``: for ``y = (y1, y2)``,
+    ``A^{-1} B y = (-K^{-1}(M y2 + C y1), y1)``.  K is never factorised
+    (:class:`~febeam.modal.beam_flexibility.BeamFlexibility`), so the lowest
+    poles keep their accuracy on fine meshes.  Returns None when the beam has
+    rigid-body modes (K singular).
+    """
+    from .beam_flexibility import BeamFlexibility
+
+    flex = BeamFlexibility(system)
+    if flex.rigid.shape[1]:
+        return None
+    n = system.n_dof
+    M, C = system.M, system.damping_matrix()
+
+    def apply(y: np.ndarray) -> np.ndarray:
+        y = np.ravel(y)
+        y1, y2 = y[:n], y[n:]
+        rhs = M @ y2.real + C @ y1.real
+        x = -flex.solve(rhs)
+        if np.iscomplexobj(y):
+            x = x - 1j * flex.solve(M @ y2.imag + C @ y1.imag)
+        return np.concatenate([x, y1])
+
+    return spla.LinearOperator((2 * n, 2 * n), matvec=apply, dtype=float)
+
+
 def _state_space(system: LinearSystem, n: int | None) -> PoleResult:
     n_dof = system.n_dof
     A, B, gamma = _pencil(system)
     if sp.issparse(A):
         k = 10 if n is None else n
-        # The lowest poles are the largest eigenvalues of (A)^{-1} B: shift-invert at 0.
+        # The lowest poles are the largest eigenvalues of A^{-1} B: shift-invert at 0,
+        # through the beam's accurate static solver where there is one.
         kk = min(2 * k + 2, 2 * n_dof - 2)
+        op = _beam_inverse_operator(system) if system.mesh is not None else None
+        ncv = min(2 * n_dof - 1, max(2 * kk + 1, 40))
         try:
-            s, vec = spla.eigs(A, k=kk, M=B, sigma=0.0, which="LM", v0=np.ones(2 * n_dof),
-                               ncv=min(2 * n_dof - 1, max(2 * kk + 1, 40)), maxiter=20 * n_dof)
+            if op is not None:
+                nu, vec = spla.eigs(op, k=kk, which="LM", v0=np.ones(2 * n_dof), ncv=ncv, maxiter=20 * n_dof)
+                s = 1.0 / nu
+            else:
+                s, vec = spla.eigs(A, k=kk, M=B, sigma=0.0, which="LM", v0=np.ones(2 * n_dof),
+                                   ncv=ncv, maxiter=20 * n_dof)
         except spla.ArpackNoConvergence as exc:
             if len(exc.eigenvalues) < 2 * k:
                 raise ConvergenceError(
                     f"sparse state-space eigensolver found {len(exc.eigenvalues)} of {kk} poles; "
                     "ask for fewer modes (n) or use a proportional damping model"
                 ) from None
-            s, vec = exc.eigenvalues, exc.eigenvectors
+            s = exc.eigenvalues if op is None else 1.0 / exc.eigenvalues
+            vec = exc.eigenvectors
         s_sel, v_sel = _select(s, vec, n_dof, k)
     else:
         mu, vec = sla.eig(A, B)
