@@ -36,26 +36,35 @@ class Progress:
         Minimum time between redraws [s].
     show : bool, optional
         Force the bar on or off (default: :func:`enabled`).
+    delay : float
+        Nothing is drawn before this much time has passed [s], so that quick
+        work stays silent and only runs longer than a few seconds show a bar.
     """
 
-    def __init__(self, total: int, desc: str = "", *, min_interval: float = 0.2, show: bool | None = None) -> None:
+    def __init__(self, total: int, desc: str = "", *, min_interval: float = 0.2, show: bool | None = None,
+                 delay: float = 2.0) -> None:
         self.total = max(int(total), 1)
         self.desc = desc
         self.n = 0
         self.show = enabled() if show is None else show
         self.min_interval = min_interval
+        self.delay = delay
         self._t0 = time.perf_counter()
         self._last = 0.0
+        self._drawn = False
 
     def update(self, k: int = 1) -> None:
         """Advance by ``k`` steps."""
         self.n = min(self.n + k, self.total)
         now = time.perf_counter()
-        if self.show and (now - self._last >= self.min_interval or self.n == self.total):
+        if not self.show or now - self._t0 < self.delay:
+            return
+        if now - self._last >= self.min_interval or self.n == self.total:
             self._last = now
             self._draw(now)
 
     def _draw(self, now: float) -> None:
+        self._drawn = True
         frac = self.n / self.total
         width = 30
         filled = int(round(width * frac))
@@ -69,7 +78,7 @@ class Progress:
 
     def close(self) -> None:
         """Finish the line."""
-        if self.show:
+        if self.show and self._drawn:
             self._draw(time.perf_counter())
             sys.stderr.write("\n")
             sys.stderr.flush()
