@@ -214,8 +214,8 @@ class CentralDifference(Integrator):
     """Central difference (explicit; diagonal M and C need no factorisation).
 
     Refuses with :class:`~febeam.errors.StabilityError` when
-    ``dt > (2/omega_max)(sqrt(1 + zeta^2) - zeta)``, omega_max the highest
-    natural frequency of the model (zeta its damping ratio).
+    ``dt > 2/omega_max``, omega_max the highest natural frequency of the
+    integrated system, whatever its damping (see Notes).
 
     Notes
     -----
@@ -223,6 +223,17 @@ class CentralDifference(Integrator):
               - \\left(\\frac{M}{h^2} - \\frac{C}{2h}\\right) x_{n-1},
 
     :math:`v_n = (x_{n+1} - x_{n-1})/2h`, :math:`a_n = (x_{n+1} - 2x_n + x_{n-1})/h^2`.
+
+    Stability: for one mode (frequency omega, damping ratio zeta >= 0,
+    :math:`\\Omega = \\omega h`) the free recurrence is
+    :math:`(1 + \\zeta\\Omega)x_{n+1} - (2 - \\Omega^2)x_n + (1 - \\zeta\\Omega)x_{n-1} = 0`.
+    Its characteristic polynomial :math:`a\\lambda^2 + b\\lambda + c` has
+    :math:`a + b + c = \\Omega^2 > 0`, :math:`|c| < a` for zeta > 0 and
+    :math:`a - b + c = 4 - \\Omega^2`, so (Jury's test) both roots lie in the
+    unit disc exactly when :math:`\\Omega < 2`: the damping, taken implicitly
+    through the central velocity, does not shorten the step.  (The limit
+    :math:`(2/\\omega)(\\sqrt{1+\\zeta^2} - \\zeta)` belongs to the variant with
+    a half-step, lagged velocity in the damping force, which this is not.)
     """
 
     name = "central-difference"
@@ -236,13 +247,12 @@ class CentralDifference(Integrator):
         h = problem.dt
         n_t, n = problem.n_t, sys_.n_dof
         with Timer() as timer:
-            w, zeta = highest_frequency(sys_)
-            zeta = zeta if problem.shift == 0 else 0.0
-            crit = 2.0 / w * (math.sqrt(1 + zeta * zeta) - zeta) if w > 0 else math.inf
+            w, _ = highest_frequency(sys_)
+            crit = 2.0 / w if w > 0 else math.inf  # independent of damping: see Notes
             if h > crit:
                 raise StabilityError(
                     f"dt = {h:g} s exceeds the central-difference stability limit {crit:.4g} s "
-                    f"(2/omega_max with omega_max = {w:.5g} rad/s, zeta = {zeta:.3g}); use dt <= {crit:.4g} s "
+                    f"(2/omega_max with omega_max = {w:.5g} rad/s); use dt <= {crit:.4g} s "
                     "or an implicit method (newmark, hht, generalized-alpha, exact)"
                 )
             Md = M.diagonal() if sp.issparse(M) else np.diag(M)
