@@ -37,6 +37,14 @@ METHODS = ("auto", "fft", "czt", "dtft")
 _UNIFORM_TOL = 1e-3  # max deviation of a sample time from the uniform grid, in units of dt
 _EXP_LIMIT = 700.0  # exp overflows near 709.8
 _DTFT_BLOCK = 2**22  # samples x frequencies per block of the direct DTFT
+_RECTANGULAR = ("rectangular", "boxcar", "none")
+LOAD_BAND_LEVEL = 0.1  # the load band: where |F| >= 10 % of its peak
+LOAD_BAND_MIN_BINS = 8  # a single tone spans at most ~5.5 bins 2 pi/T at that level (sinc side lobes)
+_LOAD_BAND_PADDING = 4
+
+
+class NarrowbandLoadError(AnalysisError):
+    """The load has energy in too few frequency bins for H = Z / F to exist away from them."""
 
 
 # --------------------------------------------------------------------- helpers
@@ -97,7 +105,7 @@ def _signal(name: str, x, n: int) -> np.ndarray:
 
 
 def _window(window, n: int) -> tuple[np.ndarray, str]:
-    if window is None or (isinstance(window, str) and window in ("rectangular", "boxcar", "none")):
+    if window is None or (isinstance(window, str) and window in _RECTANGULAR):
         return np.ones(n), "rectangular"
     if isinstance(window, (str, tuple)):
         try:
@@ -249,6 +257,44 @@ class FRF:
                 f"omega_i={self.omega_i:.6g} rad/s, T={self.record_length:.6g} s, method={self.method!r})")
 
 
+@dataclass(frozen=True, eq=False)
+class LoadBand:
+    """Frequency band in which a target load has energy.
+
+    Attributes
+    ----------
+    omega_low, omega_high : float
+        Lowest and highest frequency of the 4x zero-padded FFT with
+        ``|F| >= level * max|F|`` [rad/s].
+    resolution : float
+        FFT bin spacing ``2 pi / T`` of the record [rad/s].
+    level : float
+        Fraction of the peak that defines the band.
+    omega_i : float
+        Decay exponent removed from the load [rad/s].
+    """
+
+    omega_low: float
+    omega_high: float
+    resolution: float
+    level: float
+    omega_i: float
+
+    @property
+    def width(self) -> float:
+        """``omega_high - omega_low`` [rad/s]."""
+        return self.omega_high - self.omega_low
+
+    @property
+    def n_bins(self) -> float:
+        """``width / resolution``: the band's span in FFT bins."""
+        return self.width / self.resolution
+
+    def __repr__(self) -> str:
+        return (f"LoadBand({self.omega_low:.6g}..{self.omega_high:.6g} rad/s, {self.n_bins:.4g} bins of "
+                f"{self.resolution:.4g} rad/s, level={self.level:g}, omega_i={self.omega_i:g} rad/s)")
+
+
 # --------------------------------------------------------------------- analyses
 def target_signal(t, x, omega_i: float) -> np.ndarray:
     """The target signal ``T^{-1}[x] = e^{omega_i t} x(t)``.
@@ -349,6 +395,73 @@ def spectrum(t, x, omega=None, *, method: str = "auto", window=None, n_fft: int 
     grid.setflags(write=False)
     dft.setflags(write=False)
     return Spectrum(grid, dft, float(w.sum()), dt, n * dt, method, wname)
+
+
+def load_band(t, load, omega_i: float = 0.0, *, level: float = LOAD_BAND_LEVEL,
+              min_bins: float = LOAD_BAND_MIN_BINS) -> LoadBand:
+    """Band of the target load's spectrum, refusing loads too narrow to give an FRF.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform sample times [s]; the excitation starts at t = 0.
+    load : array_like, shape (n,)
+        Applied excitation ``F(t)`` as recorded [N] (or base acceleration [m/s^2]).
+    omega_i : float
+        Decay exponent [rad/s]: the band is that of ``f = e^{omega_i t} F``.
+    level : float
+        The band holds the frequencies with ``|F| >= level * max|F|``, 0 < level < 1,
+        read off the FFT zero-padded to 4 n samples (spacing ``2 pi / 4T``).
+    min_bins : float
+        Least span of the band in FFT bins ``2 pi / T``; 0 accepts any band.
+
+    Returns
+    -------
+    LoadBand
+
+    Raises
+    ------
+    NarrowbandLoadError
+        If the band spans fewer than ``min_bins`` bins: a single-frequency
+        (continuous) drive, whose record has no transfer function away from
+        the drive frequency.  Measure Q_eff with one record per drive
+        frequency instead (:func:`febeam.sweep.sweep`).
+
+    Notes
+    -----
+    :math:`H(\\omega) = Z(\\omega)/F(\\omega)` is the transfer function only where
+    :math:`F(\\omega)` carries the load; elsewhere it is the ratio of two leakage
+    side lobes.  A sinusoid :math:`\\sin\\omega_0 t` of length T has
+    :math:`|F| \\propto |\\mathrm{sinc}((\\omega-\\omega_0)T/2)|`, which exceeds 10 % of
+    its peak only within about 2.5 bins either side of :math:`\\omega_0`
+    (side lobes :math:`2/(3\\pi)`, :math:`2/(5\\pi)`, then :math:`2/(7\\pi) < 0.1`).
+    On the unpadded grid a peak between two bins reads 2/pi low and lets two
+    more side lobes over the level; the zero-padded grid reads it within 2.6 %.
+    A tone then spans at most about 5.5 bins, so the default ``min_bins = 8``
+    separates it from a burst or broadband load (a 10-cycle burst spans ~150).
+    """
+    level = _checks.finite("level", level, AnalysisError)
+    if not 0 < level < 1:
+        raise AnalysisError(f"level must satisfy 0 < level < 1, got {level}")
+    min_bins = _checks.non_negative("min_bins", min_bins, AnalysisError)
+    omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
+    f = target_signal(t, load, omega_i)
+    # 4x zero padding samples every peak within 1/8 bin (scalloping <= 2.6 %), so the band is measured
+    # against the true peak, not against a peak that fell between two bins
+    F = spectrum(t, f, n_fft=_LOAD_BAND_PADDING * f.size)
+    a = np.abs(F.dft)
+    if not a.max() > 0:
+        raise AnalysisError("the load is zero throughout the record: no transfer function to measure")
+    band = F.omega[a >= level * a.max()]
+    out = LoadBand(float(band.min()), float(band.max()), F.resolution, level, omega_i)
+    if out.n_bins < min_bins:
+        raise NarrowbandLoadError(
+            f"the load spectrum above {level:g} of its peak spans {out.omega_low:.6g}..{out.omega_high:.6g} rad/s, "
+            f"{out.n_bins:.3g} bins of 2 pi/T = {out.resolution:.4g} rad/s (fewer than min_bins = {min_bins:g}): "
+            "a single-frequency (continuous) drive has no FRF away from its frequency, so no Q_eff can be read "
+            "from this record; measure one record per drive frequency (a sweep) instead"
+        )
+    return out
 
 
 def frf(t, load, response, omega_i: float = 0.0, omega=None, *, method: str = "auto", window=None,

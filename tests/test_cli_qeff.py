@@ -1,6 +1,7 @@
 """febeam qeff on recorded time series (CSV and npz), in-process."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -59,3 +60,31 @@ def test_qeff_bad_files(tmp_path, capsys):
     path.write_text("t,load,x\n0,1,2\n0.1,1,2\n0.2,1,2\n")
     assert main(["qeff", str(path)]) == 2
     assert "omega_i" in capsys.readouterr().err
+
+
+MODELS = Path(__file__).resolve().parents[1] / "models"
+
+
+def test_qeff_refuses_a_continuous_drive_record(tmp_path, capsys):
+    # A single-frequency record has no FRF away from omega0: Q_eff = 2251 at 106 rad/s came from side lobes.
+    path = tmp_path / "cf.npz"
+    assert main(["simulate", str(MODELS / "sdof.toml"), "--signal", "cf", "--out", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["qeff", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "signal = cf" in err and "febeam sweep" in err and len(err.strip().splitlines()) == 1
+
+
+def test_qeff_refuses_a_single_tone_without_metadata(tmp_path, capsys):
+    # No metadata: the load's own spectrum (a tone spans <= ~5 bins 2 pi/T above 10 %) gives it away.
+    dt, T = 1e-3, 20.0
+    t = dt * np.arange(int(T / dt))
+    model = S.exponential_model(sdof(1.0, 1e4, 10.0), "x1", "x1")
+    for w0 in (2 * np.pi * 318 / T, 99.87):  # on an FFT bin and between two
+        path = tmp_path / "tone.npz"
+        np.savez(path, t=t, load=np.sin(w0 * t), x=S.complex_frequency_response(model, 0.0, w0, t))
+        assert main(["qeff", str(path), "--omega-i", "0"]) == 2
+        err = capsys.readouterr().err
+        assert "bins of 2 pi/T" in err and "febeam sweep" in err
+        assert main(["qeff", str(path), "--omega-i", "0", "--omega", "90:110"]) == 2
+        assert "febeam sweep" in capsys.readouterr().err

@@ -98,3 +98,30 @@ def test_bad_inputs_give_clear_errors():
         sp.target_signal(t * 100, x, 10.0)
     with pytest.raises(AnalysisError, match="method must be one of"):
         sp.spectrum(t, x, [10.0], method="welch")
+
+
+def test_load_band_refuses_a_single_tone_and_accepts_a_burst():
+    dt, T = 1e-3, 20.0
+    t = dt * np.arange(int(T / dt))
+    res = 2 * np.pi / T
+    # a tone of length T: |F| ~ |sinc((w - w0) T / 2)| is above 10 % within ~2.5 bins either side, at any offset
+    for offset in (0.0, 0.25, 0.5, 0.9):
+        w0 = (318 + offset) * res
+        with pytest.raises(sp.NarrowbandLoadError, match="single-frequency"):
+            sp.load_band(t, np.sin(w0 * t))
+        # the same tone decaying as e^{-omega_i t}: its target f = e^{omega_i t} F is the tone again
+        with pytest.raises(sp.NarrowbandLoadError):
+            sp.load_band(t, np.exp(-5.0 * t) * np.sin(w0 * t), 5.0)
+        assert sp.load_band(t, np.sin(w0 * t), min_bins=0).n_bins <= 5.5
+    # a 10-cycle sine-windowed burst at 100 rad/s: half-sine window of length Tb = 10 pi / 100, main lobe
+    # of its transform within +-3 pi / Tb = 30 rad/s of w0 (independent closed form)
+    w0, n_cyc = 100.0, 10
+    tb = n_cyc * np.pi / w0
+    burst = np.where(t <= tb, np.sin(w0 * t / n_cyc) * np.sin(w0 * t), 0.0)
+    band = sp.load_band(t, burst)
+    assert w0 - 3 * np.pi / tb < band.omega_low < w0 < band.omega_high < w0 + 3 * np.pi / tb
+    assert band.n_bins > 100 and "bins" in repr(band)
+    with pytest.raises(AnalysisError, match="zero throughout"):
+        sp.load_band(t, np.zeros_like(t))
+    with pytest.raises(AnalysisError, match="level"):
+        sp.load_band(t, burst, level=1.5)

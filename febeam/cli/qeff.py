@@ -117,16 +117,18 @@ def run(args: argparse.Namespace) -> int:
             raise AnalysisError(f"{args.file}: omega_i = {meta['omega_i']!r} is not a number") from None
     if args.points < 11:
         raise AnalysisError(f"--points must be >= 11, got {args.points}")
+    if meta.get("signal") == "cf":
+        raise AnalysisError(
+            f"{args.file} records a continuous drive (signal = cf) at the single frequency omega0 = "
+            f"{meta.get('omega0', '?')} rad/s: it has no FRF away from omega0, so no Q_eff; "
+            "use `febeam sweep MODEL` (one record per omega0) or record a burst (`febeam simulate --signal burst`)"
+        )
     t, load, resp = cols["t"], cols[args.load], cols[args.response]
-    if args.omega is None:
-        f = spectral.spectrum(t, spectral.target_signal(t, load, omega_i))
-        a = np.abs(f.dft)
-        band = f.omega[a >= 0.1 * a.max()]
-        lo, hi = float(band.min()), float(band.max())
-        if hi - lo < 4 * f.resolution:
-            lo, hi = max(lo - 2 * f.resolution, 0.0), hi + 2 * f.resolution
-    else:
-        lo, hi = args.omega
+    try:
+        band = spectral.load_band(t, load, omega_i)
+    except spectral.NarrowbandLoadError as exc:
+        raise AnalysisError(f"{args.file}: {exc} (`febeam sweep MODEL`)") from None
+    lo, hi = (band.omega_low, band.omega_high) if args.omega is None else args.omega
     omega = np.linspace(lo, hi, args.points)
     frf = spectral.frf(t, load, resp, omega_i, omega, window=args.window)
     res = _qeff.qeff(frf, args.method)
