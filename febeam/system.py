@@ -195,6 +195,18 @@ class LinearSystem:
         if len(set(labels)) != n:
             raise ModelError("dof_labels must be unique")
         object.__setattr__(self, "dof_labels", labels)
+        if isinstance(self.damping, RayleighDamping):
+            if self.C is None:
+                raise ModelError("damping is Rayleigh but C is None; use with_rayleigh(alpha, beta)")
+            law = self.damping.alpha * self.M + self.damping.beta * self.K
+            diff = self.C - law
+            big = abs(self.C).max() if sp.issparse(self.C) else np.abs(self.C).max()
+            err = abs(diff).max() if sp.issparse(diff) else np.abs(diff).max()
+            if err > 1e-9 * max(float(big), 1e-300):
+                raise ModelError(
+                    f"C does not equal alpha M + beta K of the damping law {self.damping!r} "
+                    f"(largest difference {float(err):.3g}); pass damping=None for a general C"
+                )
         r = np.ones(n) if self.base_influence is None else np.array(self.base_influence, dtype=float)
         if r.shape != (n,):
             raise ModelError(f"base_influence must have shape ({n},), got {r.shape}")
@@ -247,7 +259,14 @@ class LinearSystem:
 
     # ------------------------------------------------------- new systems
     def replace(self, **changes: Any) -> "LinearSystem":
-        """A copy with the given fields replaced (the original is unchanged)."""
+        """A copy with the given fields replaced (the original is unchanged).
+
+        Changing ``M``, ``K`` or ``C`` without naming ``damping`` drops the damping
+        law: the new C is then treated as a general matrix, never as the old
+        Rayleigh or modal law, which would no longer describe it.
+        """
+        if {"M", "K", "C"} & set(changes) and "damping" not in changes:
+            changes["damping"] = None
         return dataclasses.replace(self, **changes)
 
     def with_damping(self, C: Matrix, damping: RayleighDamping | ModalDamping | None = None) -> "LinearSystem":

@@ -108,3 +108,29 @@ def test_mass_without_inertia_on_a_dof_is_rejected():
 
     with pytest.raises(ModelError, match=r"M must be positive definite; its diagonal entry 1 is 0\.0"):
         LinearSystem(M=np.diag([1.0, 0.0]), K=np.eye(2))
+
+
+def test_replacing_a_matrix_drops_a_stale_damping_law():
+    """A Rayleigh tag must never outlive the C it describes (else poles() would trust the tag)."""
+    import numpy as np
+
+    from febeam import chain, poles
+
+    s = chain([2.0, 0.5], [600.0, 3000.0]).with_rayleigh(0.1, 1e-3)
+    C2 = s.dense("C")
+    C2[1, 1] += 0.4  # a dashpot on mass 2: no longer proportional
+    t = s.replace(C=C2)
+    assert t.damping is None
+    np.testing.assert_allclose(poles(t).omega_i, poles(t, method="state-space").omega_i, rtol=1e-12)
+    stiffer = s.replace(K=2 * s.dense("K"))
+    assert stiffer.damping is None  # C = 0.1 M + 1e-3 K_old is not 0.1 M + 1e-3 K_new
+
+
+def test_a_rayleigh_tag_that_does_not_match_c_is_rejected():
+    import numpy as np
+
+    from febeam import LinearSystem, ModelError, RayleighDamping
+
+    M, K = np.eye(2), np.array([[2.0, -1.0], [-1.0, 1.0]])
+    with pytest.raises(ModelError, match="C does not equal alpha M \\+ beta K"):
+        LinearSystem(M=M, K=K, C=0.5 * M, damping=RayleighDamping(0.1, 0.0))
