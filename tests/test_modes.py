@@ -170,3 +170,12 @@ def test_eigen_accuracy_benchmark_quick_runs_and_meets_its_target(tmp_path):
     text = (tmp_path / "eigen_accuracy.md").read_text()
     assert "All meshes within the target: **yes**" in text
     assert (tmp_path / "eigen_accuracy.png").stat().st_size > 1000
+
+
+def test_results_are_read_only():
+    from febeam import chain, modes, poles
+
+    s = chain([2.0, 0.5], [600.0, 3000.0], [4.0, 0.4])
+    for arr in (modes(s).omega, modes(s).shapes, poles(s).omega_i, poles(s).shapes):
+        with pytest.raises(ValueError):
+            arr[0] = 0.0

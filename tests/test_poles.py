@@ -74,7 +74,11 @@ def test_undamped_system_has_real_poles_on_the_axis():
     p = poles(chain([2, 0.5], [600, 3000]))
     np.testing.assert_array_equal(p.omega_i, 0.0)
     np.testing.assert_array_equal(p.zeta, 0.0)
-    np.testing.assert_allclose(p.omega_r, [15.42832834, 86.95956925], rtol=1e-8)
+    # Closed form of the 2x2 problem: m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2 = 0.
+    m1, m2, k1, k2 = 2.0, 0.5, 600.0, 3000.0
+    w2 = np.sort(np.roots([m1 * m2, -(m1 * k2 + m2 * (k1 + k2)), k1 * k2]).real)
+    np.testing.assert_allclose(p.omega_r, np.sqrt(w2), rtol=1e-12)
+    np.testing.assert_allclose(p.omega_r, [15.4283, 86.9596], atol=5e-5)  # Table 8 (REFERENCES.md)
 
 
 # -------------------------------------------------------------- proportional damping

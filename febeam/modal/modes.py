@@ -71,6 +71,15 @@ class ModalResult:
     system_name: str = ""
     dof_labels: tuple[str, ...] = field(default=(), repr=False)
 
+    def __post_init__(self) -> None:
+        # Results are immutable: the arrays are read-only copies.
+        for name in ('omega', 'shapes', 'participation', 'effective_mass'):
+            value = getattr(self, name)
+            if value is not None:
+                arr = np.array(value)
+                arr.setflags(write=False)
+                object.__setattr__(self, name, arr)
+
     @property
     def n_modes(self) -> int:
         """Number of modes held."""

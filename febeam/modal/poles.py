@@ -88,6 +88,15 @@ class PoleResult:
     method: str
     system_name: str = ""
 
+    def __post_init__(self) -> None:
+        # Results are immutable: the arrays are read-only copies.
+        for name in ('omega_n', 'zeta', 'omega_r', 'omega_i', 'shapes', 'omega_undamped', 'effective_mass'):
+            value = getattr(self, name)
+            if value is not None:
+                arr = np.array(value)
+                arr.setflags(write=False)
+                object.__setattr__(self, name, arr)
+
     @property
     def n_modes(self) -> int:
         """Number of modes held."""
