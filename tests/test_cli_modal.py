@@ -86,3 +86,14 @@ def test_console_script_runs_as_a_process():
     assert json.loads(r.stdout)["modes"][0]["omega_i"] == pytest.approx(5.0, rel=1e-12)
     r = subprocess.run([sys.executable, "-m", "febeam", "poles", "missing.toml"], capture_output=True, text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_omega_n_is_the_undamped_frequency_in_both_commands(capsys):
+    """Table 8: omega_1 = 15.4283, omega_2 = 86.9596 (undamped); |s| is reported separately."""
+    main(["poles", str(MODELS / "two_dof.toml"), "--json"])
+    p = json.loads(capsys.readouterr().out)["modes"]
+    main(["modes", str(MODELS / "two_dof.toml"), "--json"])
+    m = json.loads(capsys.readouterr().out)["modes"]
+    for a, b, ref in zip(p, m, (15.4283, 86.9596)):
+        assert a["omega_n"] == b["omega_n"] == pytest.approx(ref, abs=5e-5)
+        assert a["pole_modulus"] == pytest.approx(abs(complex(-a["omega_i"], a["omega_r"])), rel=1e-12)

@@ -15,8 +15,8 @@ HEADERS = ("mode", "omega_n [rad/s]", "f_n [Hz]", "zeta", "omega_r* [rad/s]", "o
 FORMATS = ("{:d}", "{:.6g}", "{:.6g}", "{:.5f}", "{:.6g}", "{:.5g}", "{:.4g}", "{:.2f}")
 
 
-def rows(modal: ModalResult, pol: PoleResult, use_poles: bool) -> list[dict]:
-    """One dict per mode: undamped frequency, damping and pole, effective mass."""
+def rows(modal: ModalResult, pol: PoleResult) -> list[dict]:
+    """One dict per mode: undamped frequency, damping and pole (and its modulus |s|), effective mass."""
     el = slice(modal.n_rigid, None)
     w_modal = modal.omega[el]
     meff = modal.effective_mass[el]
@@ -24,10 +24,13 @@ def rows(modal: ModalResult, pol: PoleResult, use_poles: bool) -> list[dict]:
     n = min(len(w_modal), pol.n_modes)
     out = []
     for j in range(n):
-        omega_n = float(pol.omega_n[j]) if use_poles else float(w_modal[j])
+        # omega_n is always the undamped natural frequency (as in `febeam modes` and the paper's
+        # tables); the pole's modulus |s| differs from it for non-proportional damping.
+        omega_n = float(w_modal[j])
         out.append({
             "mode": j + 1,
             "omega_n": omega_n,
+            "pole_modulus": float(pol.omega_n[j]),
             "frequency_hz": omega_n / (2 * np.pi),
             "zeta": float(pol.zeta[j]),
             "omega_r": float(pol.omega_r[j]),
@@ -38,10 +41,9 @@ def rows(modal: ModalResult, pol: PoleResult, use_poles: bool) -> list[dict]:
     return out
 
 
-def emit(args: argparse.Namespace, model: Model, modal: ModalResult, pol: PoleResult, use_poles: bool,
-         title: str) -> int:
+def emit(args: argparse.Namespace, model: Model, modal: ModalResult, pol: PoleResult, title: str) -> int:
     """Print the table (or JSON) for the modes of ``model``."""
-    data = rows(modal, pol, use_poles)
+    data = rows(modal, pol)
     if args.json:
         cal = model.calibration
         print_json({

@@ -25,4 +25,4 @@ def run(args: argparse.Namespace) -> int:
     n = min(args.n, system.n_dof)
     modal = modes(system, n)
     pol = poles(system, min(n, system.n_dof))
-    return emit(args, model, modal, pol, use_poles=False, title=f"undamped modes ({modal.method} solver)")
+    return emit(args, model, modal, pol, title=f"undamped modes ({modal.method} solver)")

@@ -29,4 +29,4 @@ def run(args: argparse.Namespace) -> int:
     modal = modes(system, n)
     pol = poles(system, n, method=args.method)
     title = "complex poles omega* = omega_r* + i omega_i* (paper eq. 2-8, 2-24; " + pol.method + " path)"
-    return emit(args, model, modal, pol, use_poles=True, title=title)
+    return emit(args, model, modal, pol, title=title)
