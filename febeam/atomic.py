@@ -17,13 +17,17 @@ from pathlib import Path
 def atomic_path(path: str | os.PathLike, suffix: str | None = None) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success rename it to ``path``.
 
+    The folder of ``path`` must exist (``FileNotFoundError`` otherwise).
+
     Use it with writers that want a file name (numpy, meshio, matplotlib,
     rerun).  ``suffix`` (default: that of ``path``) keeps the extension, which
     some writers use to choose the format.  On an exception the temporary file
     is removed and ``path`` is left as it was.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.parent.is_dir():
+        # A mistyped folder is the user's to create, not ours: no silent tree of new directories.
+        raise FileNotFoundError(f"the folder {str(path.parent)!r} of {str(path)!r} does not exist")
     suffix = path.suffix if suffix is None else suffix
     fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".part{suffix}", dir=path.parent)
     os.close(fd)

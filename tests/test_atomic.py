@@ -10,7 +10,14 @@ import pytest
 from febeam.atomic import atomic_path, write_text
 
 
+def test_missing_folder_is_an_error_not_created(tmp_path):
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        write_text(tmp_path / "no" / "such" / "a.txt", "x")
+    assert not (tmp_path / "no").exists()
+
+
 def test_write_text_creates_file_with_default_permissions(tmp_path):
+    (tmp_path / "sub").mkdir()
     p = write_text(tmp_path / "sub" / "a.txt", "hello")
     assert p.read_text() == "hello"
     umask = os.umask(0)
