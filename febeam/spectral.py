@@ -121,6 +121,19 @@ def _window(window, n: int) -> tuple[np.ndarray, str]:
     return w, "custom"
 
 
+def _frf_window(window, n: int) -> None:
+    if window is None or (isinstance(window, str) and window in _RECTANGULAR):
+        return
+    w, name = _window(window, n)
+    if np.all(w == w[0]):
+        return
+    raise AnalysisError(
+        f"window {name if name != 'custom' else 'array'!r} tapers both z and f: the ratio of the windowed spectra "
+        "of a transient record is not its FRF (a symmetric taper is ~0 at t = 0, where a burst is, and Q_eff "
+        "comes out wrong); H = Z / F needs window=None (rectangular): lengthen the record instead of tapering it"
+    )
+
+
 def _frequencies(omega, dt: float) -> np.ndarray:
     w = np.atleast_1d(np.asarray(omega, dtype=float))
     if w.ndim != 1 or w.size == 0:
@@ -481,8 +494,10 @@ def frf(t, load, response, omega_i: float = 0.0, omega=None, *, method: str = "a
         by ``e^{omega_i t}``.  0 gives the ordinary FRF.
     omega : array_like, shape (n_freq,), optional
         Frequencies [rad/s]; default the FFT grid.
-    method, window, n_fft
+    method, n_fft
         As in :func:`spectrum`.
+    window : None or "rectangular"
+        Only the rectangular window (none) is accepted; see Notes.
 
     Returns
     -------
@@ -491,17 +506,27 @@ def frf(t, load, response, omega_i: float = 0.0, omega=None, *, method: str = "a
     Raises
     ------
     AnalysisError
-        If the load spectrum vanishes at a requested frequency.
+        If the load spectrum vanishes at a requested frequency, or ``window``
+        is a taper.
 
     Notes
     -----
     Eqs. 4-2 to 4-4 (with eq. 4-4 read as :math:`\\beta = |Z/F_a|`):
 
-    .. math:: H(\\omega) = \\frac{\\sum_n w_n e^{\\Omega t_n} x_n e^{-i\\omega t_n}}
-                               {\\sum_n w_n e^{\\Omega t_n} F_n e^{-i\\omega t_n}}.
+    .. math:: H(\\omega) = \\frac{\\sum_n e^{\\Omega t_n} x_n e^{-i\\omega t_n}}
+                               {\\sum_n e^{\\Omega t_n} F_n e^{-i\\omega t_n}}.
+
+    No taper: the ratio of two windowed spectra :math:`\\mathcal{F}[w z] / \\mathcal{F}[w f]`
+    is the FRF only if :math:`w z` were the response to :math:`w f`, which it
+    is not for a transient record.  A symmetric taper (Hann, Hamming, Tukey,
+    ...) is near 0 at t = 0, where a burst load lives, and near its peak where
+    the free decay is: the ratio then describes a slower decay, and Q_eff
+    comes out wrong (about doubled for a 10-cycle burst on the SDOF of
+    Table 1).  Tapers belong to :func:`spectrum` of steady signals.
     """
     omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
-    grid_spacing(t)
+    _, _, n = grid_spacing(t)
+    _frf_window(window, n)
     z = target_signal(t, response, omega_i)
     f = target_signal(t, load, omega_i)
     Z = spectrum(t, z, omega, method=method, window=window, n_fft=n_fft)

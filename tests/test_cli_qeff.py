@@ -88,3 +88,16 @@ def test_qeff_refuses_a_single_tone_without_metadata(tmp_path, capsys):
         assert "bins of 2 pi/T" in err and "febeam sweep" in err
         assert main(["qeff", str(path), "--omega-i", "0", "--omega", "90:110"]) == 2
         assert "febeam sweep" in capsys.readouterr().err
+
+
+def test_qeff_refuses_a_taper_on_a_burst(tmp_path, capsys):
+    # hann on both z and f of a 10-cycle burst gave Q_eff = 18.4 against the exact 9.95
+    path = tmp_path / "b0.npz"
+    assert main(["simulate", str(MODELS / "sdof.toml"), "--signal", "burst", "--cycles", "10", "--omega0", "100",
+                 "--omega-i", "0", "--duration", "20", "--dt", "1e-3", "--out", str(path)]) == 0
+    capsys.readouterr()
+    assert main(["qeff", str(path), "--window", "hann"]) == 2
+    assert "not its FRF" in capsys.readouterr().err
+    assert main(["qeff", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["q_eff"] == pytest.approx(th.half_power_q(0.05), rel=1e-4)

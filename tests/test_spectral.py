@@ -54,10 +54,9 @@ def test_hann_window_keeps_the_amplitude_of_an_on_bin_sinusoid():
     assert amp == pytest.approx(2.0, rel=1e-3)
 
 
-@pytest.mark.parametrize("omega_i", [0.0, 3.0])
-def test_frf_of_a_simulated_burst_matches_the_transformed_transfer_function(omega_i):
-    m, k, c, w0, cycles, dt, T = 1.0, 1e4, 10.0, 100.0, 20, 1e-3, 8.0
-    t = dt * np.arange(int(T / dt))
+def _burst_record(omega_i, cycles, T, w0=100.0, dt=1e-3, m=1.0, k=1e4, c=10.0):
+    """A sine-windowed burst on the SDOF m, k, c and its response by DOP853 at rtol 1e-12 (independent of febeam)."""
+    t = dt * np.arange(int(round(T / dt)))
     tb = cycles * np.pi / w0
 
     def load(tt):
@@ -67,12 +66,57 @@ def test_frf_of_a_simulated_burst_matches_the_transformed_transfer_function(omeg
     s1 = solve_ivp(lambda tt, y: [y[1], (load(tt) - k * y[0] - c * y[1]) / m], (0, tb), [0, 0], **opts)
     s2 = solve_ivp(lambda tt, y: [y[1], (-k * y[0] - c * y[1]) / m], (tb, T), s1.y[:, -1], **opts)
     x = np.where(t <= tb, s1.sol(np.minimum(t, tb))[0], s2.sol(np.maximum(t, tb))[0])
-    om = np.linspace(90, 110, 201)
-    frf = sp.frf(t, load(t), x, omega_i, om)
+    return t, load(t), x
+
+
+def _transformed_frf(om, omega_i=0.0, m=1.0, k=1e4, c=10.0):
     # M z'' + (C - 2 W M) z' + (K - W C + W^2 M) z = f (REFERENCES.md, transformed equation)
-    exact = 1 / (k - omega_i * c + omega_i**2 * m - m * om**2 + 1j * om * (c - 2 * omega_i * m))
-    assert np.abs(frf.H / exact - 1).max() < 1e-5
-    assert frf.record_length == pytest.approx(T)
+    return 1 / (k - omega_i * c + omega_i**2 * m - m * om**2 + 1j * om * (c - 2 * omega_i * m))
+
+
+@pytest.mark.parametrize("omega_i", [0.0, 3.0])
+def test_frf_of_a_simulated_burst_matches_the_transformed_transfer_function(omega_i):
+    t, load, x = _burst_record(omega_i, cycles=20, T=8.0)
+    om = np.linspace(90, 110, 201)
+    frf = sp.frf(t, load, x, omega_i, om)
+    assert np.abs(frf.H / _transformed_frf(om, omega_i) - 1).max() < 1e-5
+    assert frf.record_length == pytest.approx(8.0)
+
+
+@pytest.fixture(scope="module")
+def ten_cycle_burst():
+    return _burst_record(0.0, cycles=10, T=20.0)
+
+
+@pytest.mark.parametrize("window", [None, "rectangular", "boxcar", np.ones(20000), "hann", "hamming",
+                                    ("tukey", 0.25), "blackman", np.linspace(1.0, 0.5, 20000)])
+def test_every_window_frf_accepts_gives_the_true_frf(ten_cycle_burst, window):
+    # A taper on both z and f of a transient is not the FRF (hann gave Q_eff = 18.4 for the exact 9.95):
+    # whatever frf() returns must be the transfer function, or it must refuse.
+    t, load, x = ten_cycle_burst
+    om = np.linspace(80, 120, 401)
+    try:
+        frf = sp.frf(t, load, x, 0.0, om, window=window)
+    except AnalysisError as exc:
+        assert "not its FRF" in str(exc) and "rectangular" in str(exc)
+        assert window is not None and not (isinstance(window, str) and window in ("rectangular", "boxcar"))
+        return
+    assert np.abs(frf.H / _transformed_frf(om) - 1).max() < 1e-5
+
+
+def test_rectangular_frf_of_a_burst_gives_the_exact_q(ten_cycle_burst):
+    from scipy.optimize import brentq
+
+    from febeam.qeff import qeff
+
+    t, load, x = ten_cycle_burst
+    amp = lambda w: np.abs(_transformed_frf(w))  # noqa: E731
+    wp = 100 * np.sqrt(1 - 2 * 0.05**2)
+    lo = brentq(lambda w: amp(w) - amp(wp) / np.sqrt(2), 50, wp, xtol=1e-13)
+    hi = brentq(lambda w: amp(w) - amp(wp) / np.sqrt(2), wp, 150, xtol=1e-13)
+    exact = wp / (hi - lo)  # 9.9499
+    q = qeff(sp.frf(t, load, x, 0.0, np.linspace(80, 120, 4001)))
+    assert q.q_eff == pytest.approx(exact, rel=1e-5)
 
 
 def test_bad_inputs_give_clear_errors():

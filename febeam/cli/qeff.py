@@ -36,7 +36,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="frequency window [rad/s] (default: where the load spectrum is above 10%% of its peak)")
     parser.add_argument("--points", type=int, default=4001, help="frequencies in the window (default 4001)")
     parser.add_argument("--method", choices=("half-power", "parametric"), default="half-power")
-    parser.add_argument("--window", default=None, help="scipy.signal window applied to both signals (default none)")
+    parser.add_argument("--window", default=None, help="only 'rectangular' (the default): a taper on both signals "
+                        "of a transient record does not give its FRF, so a taper is refused")
     add_json_arg(parser)
 
 
