@@ -42,7 +42,7 @@ class Simulation:
     t : ndarray, shape (n_t,)
         Times [s].
     x : ndarray, shape (n_t,)
-        Response at the output [m].
+        Response at the output [m] (underflowed to 0 after ``x_underflow_time``).
     load : ndarray, shape (n_t,)
         Applied excitation F(t) = e^(-omega_i t) f(t) [N] (or [m/s^2] for base excitation).
     z : ndarray, shape (n_t,)
@@ -64,6 +64,11 @@ class Simulation:
     transient : TransientResult
         The z-frame simulation the response comes from (its output
         ``"response"`` is ``z``; method, parameters and cost counters).
+    x_underflow_time : float or None
+        Time [s] after which e^(-omega_i t) < 1e-300: from about there ``x``,
+        ``load`` and ``w_frames`` hold their underflowed values (0, or
+        subnormal numbers) while ``z``, ``f`` and ``H`` stay exact; None when
+        the record ends before.
     """
 
     omega_i: float
@@ -79,6 +84,7 @@ class Simulation:
     qeff: object | None
     qeff_note: str
     transient: TransientResult
+    x_underflow_time: float | None = None
 
     @property
     def q_eff(self) -> float | None:
@@ -146,7 +152,7 @@ class RunResult:
         return sim.q_eff / ref.q_eff
 
     def table(self) -> list[dict]:
-        """Rows (omega_i, Q_eff, ratio, omega_p, bandwidth) of the summary table."""
+        """Rows (omega_i, Q_eff, ratio, omega_p, bandwidth, note, x_underflow_time) of the summary table."""
         rows = []
         for s in self.simulations:
             q = s.qeff
@@ -155,6 +161,7 @@ class RunResult:
                 "omega_peak": None if q is None else float(q.omega_peak),
                 "bandwidth": None if q is None else float(q.bandwidth),
                 "resolved": None if q is None else bool(q.resolved), "note": s.qeff_note,
+                "x_underflow_time": s.x_underflow_time,
             })
         return rows
 
@@ -202,6 +209,19 @@ def _target_signal(kind: str, amplitude: float, omega0: float, cycles: int) -> S
 
 
 # ----------------------------------------------------------------- running
+#: e^(-omega_i t) below which the physical signals are reported as underflowed: x = e^(-omega_i t) z with a
+#: z of order 1e-4 m reaches the smallest normal double (2.2e-308) there.
+UNDERFLOW_RATIO = 1e-300
+
+
+def _underflow_time(omega_i: float, t: np.ndarray) -> float | None:
+    """Time [s] after which e^(-omega_i t) < :data:`UNDERFLOW_RATIO`, or None within the record."""
+    if omega_i <= 0:
+        return None
+    t_u = -math.log(UNDERFLOW_RATIO) / omega_i
+    return t_u if t_u < t[-1] else None
+
+
 def _resolve_omega_i(spec: Sequence, omega_i_star: float, extra: Sequence[float]) -> list[float]:
     vals = [0.0]
     for v in list(spec) + list(extra):
@@ -298,10 +318,6 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
     wi_star = float(pol.omega_i[j - 1])
     wr_star = float(pol.omega_r[j - 1])
     omegas = _resolve_omega_i(exp.omega_i, wi_star, omega_i)
-    if max(omegas) * duration > 700:
-        raise AnalysisError(f"omega_i * duration = {max(omegas) * duration:.4g}: the physical signals "
-                            f"x = e^(-omega_i t) z and F underflow below 1e-304 of their target values; "
-                            f"shorten the record to <= {700 / max(omegas):.4g} s")
 
     t = time_grid(duration, dt)
     if exp.excitation == "base":
@@ -338,11 +354,14 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
         load = BaseExcitation(applied) if exp.excitation == "base" else PointForce(applied, at=at)
         res = simulate(system, load, t, method="exact", outputs=[output], shift=wi, progress=f"omega_i = {wi:g}")
         z = res["response"]
-        x = np.exp(-wi * t) * z
+        with np.errstate(under="ignore"):  # x and F underflow to 0 on long records; z and f do not
+            x = np.exp(-wi * t) * z
+        t_under = _underflow_time(wi, t)
         w_frames = frame_index_kept = None
         if frame_t is not None:
             fr = simulate(system, load, frame_t, method="exact", outputs=nodes, shift=wi, progress="frames")
-            w_frames = np.exp(-wi * frame_t)[:, None] * np.column_stack([fr[o.name] for o in nodes])
+            with np.errstate(under="ignore"):
+                w_frames = np.exp(-wi * frame_t)[:, None] * np.column_stack([fr[o.name] for o in nodes])
             frame_index_kept = frame_index
         # H = Z / F of the target signals, straight from the z frame (omega_i = 0: nothing to undo).
         H = spectral.frf(t, f_target, z, 0.0, omega=omega_grid)
@@ -362,9 +381,14 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
                     "Q_eff; sweep omega0 (`febeam sweep`)")
         if note:
             notes.append(f"omega_i = {wi:g} rad/s: {note}")
+        if t_under is not None:
+            notes.append(f"omega_i = {wi:g} rad/s: the physical x = e^(-omega_i t) z and F = e^(-omega_i t) f fall "
+                         f"below {UNDERFLOW_RATIO:.0e} of the target signals after t = {t_under:.4g} s and are "
+                         "stored as their underflowed values (0) from about there; z, f, H and Q_eff are computed "
+                         "in the z frame and are not affected")
         sims.append(Simulation(omega_i=wi, t=t, x=x, load=res.load, z=z, f=f_target, w_frames=w_frames,
                                frame_index=frame_index_kept, omega=H.omega, H=H.H, qeff=q, qeff_note=note,
-                               transient=res))
+                               transient=res, x_underflow_time=t_under))
     excitation = {
         "kind": exp.excitation, "where": where, "load_position": load_pos, "load_unit": load_unit,
         "signal": exp.signal, "omega0": exp.omega0, "cycles": exp.cycles, "amplitude": exp.amplitude,

@@ -6,6 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 
 from febeam.errors import AnalysisError
 from febeam.experiment import run_experiment
@@ -131,14 +132,42 @@ def test_acrylic_run_reproduces_the_papers_trend():
         assert not np.any(s.w_frames[:, 0])
 
 
+def _record_limited_qeff(omega_p, T):
+    """Q_eff of a constant-amplitude sinusoid observed for T: |sinc| halves its power at x = 1.39156."""
+    x = brentq(lambda u: math.sin(u) / u - 1 / math.sqrt(2), 1.0, 2.0)
+    return omega_p * T / (4 * x)
+
+
+def test_long_record_at_the_pole_keeps_z_and_qeff_grows_as_t():
+    # omega_i* T = 1558 at T = 100 s: x = e^(-omega_i t) z underflows after 44 s, z does not.
+    model = load_model(MODELS / "acrylic.toml")
+    runs = {T: run_experiment(model, duration=T, dt=4e-4, animate=False, progress=False) for T in (50.0, 100.0)}
+    best = {T: min(r.simulations, key=lambda s: abs(s.omega_i - r.omega_i_star)) for T, r in runs.items()}
+    s = best[100.0]
+    assert s.omega_i * s.t[-1] > 1500
+    assert np.all(np.isfinite(s.z)) and np.all(np.isfinite(s.x)) and np.all(np.isfinite(s.H))
+    # after the burst z is an undamped sinusoid at omega_r* (zero effective damping): its amplitude holds
+    late = s.z[s.t > 90.0]
+    early = s.z[(s.t > 10.0) & (s.t < 20.0)]
+    assert np.abs(late).max() == pytest.approx(np.abs(early).max(), rel=0.02)
+    # x and F hold their underflowed values past the note's time, which is in the note
+    assert s.x_underflow_time == pytest.approx(math.log(1e300) / s.omega_i, rel=1e-12)
+    assert not np.any(s.x[s.t > 60.0])
+    assert any("underflow" in n and f"{s.x_underflow_time:.4g}" in n for n in runs[100.0].notes)
+    # Q_eff proportional to the record length, and equal to the record-limited sinc width
+    q50, q100 = best[50.0].q_eff, best[100.0].q_eff
+    assert q100 / q50 == pytest.approx(2.0, rel=0.03)
+    assert q100 == pytest.approx(_record_limited_qeff(runs[100.0].omega_r_star, 100.0), rel=0.02)
+    # the short record has no underflow and no note
+    assert runs[50.0].simulations[0].x_underflow_time is None
+
+
 def test_run_experiment_rejects_bad_input():
     model = load_model(MODELS / "acrylic.toml")
     with pytest.raises(AnalysisError, match="dt = 0.01 s gives only"):
         run_experiment(model, dt=0.01)
     with pytest.raises(AnalysisError, match="omega_i must be >= 0"):
         run_experiment(model, omega_i=[-1.0], duration=0.5)
-    with pytest.raises(AnalysisError, match="underflow"):
-        run_experiment(model, omega_i=[100.0], duration=10.0)
     with pytest.raises(AnalysisError, match="position x must lie on the beam"):
         run_experiment(replace(model, experiment=replace(model.experiment, position=0.5)), duration=0.1)
     with pytest.raises(AnalysisError, match="no \\[experiment\\]"):

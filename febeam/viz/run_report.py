@@ -21,10 +21,12 @@ from .rerun_log import FrfCurve, RecordingInfo, Trace, modes_summary, write_reco
 def traces(run) -> list[Trace]:
     """One :class:`Trace` per simulation of ``run``."""
     ex = run.excitation
-    return [Trace(omega_i=s.omega_i, t=s.t, x=s.x, F=s.load, z=s.z, f=s.f, w_nodes=s.w_frames,
-                  frame_index=s.frame_index, output=ex["output"], load_at=ex["load_position"],
-                  output_at=ex["output_position"], load_unit=ex["load_unit"])
-            for s in run.simulations]
+    # Trace computes e^(omega_i t) even when z and f are given (as here); on long records it overflows unused.
+    with np.errstate(over="ignore"):
+        return [Trace(omega_i=s.omega_i, t=s.t, x=s.x, F=s.load, z=s.z, f=s.f, w_nodes=s.w_frames,
+                      frame_index=s.frame_index, output=ex["output"], load_at=ex["load_position"],
+                      output_at=ex["output_position"], load_unit=ex["load_unit"])
+                for s in run.simulations]
 
 
 def frf_curves(run) -> list[FrfCurve]:
