@@ -18,7 +18,9 @@ estimators, one result type:
 Bad data raise :class:`~febeam.errors.AnalysisError` (a peak on the grid
 boundary, a band edge outside the data, too few samples to fit); a band that
 holds fewer than ``min_points`` samples gives a :class:`ResolutionWarning`
-and ``resolved=False``.
+and ``resolved=False``; a single-mode fit that does not describe the curve
+(residual above ``max_residual``, or a record-limited curve) gives a
+:class:`FitWarning` and ``resolved=False``.
 """
 
 from __future__ import annotations
@@ -36,10 +38,16 @@ from .qeff_theory import ZETA_HALF_POWER_LIMIT, half_power_band
 
 _SQRT2 = math.sqrt(2.0)
 METHODS = ("half-power", "parametric")
+MAX_FIT_RESIDUAL = 0.01  # rms misfit / peak: damping-limited curves fit to <= 1e-3, record-limited ones to >= 2e-2
+MIN_DECAY = 2 * math.pi  # zeta omega_n T below it: half-power width below two record bins 2 pi / T
 
 
 class ResolutionWarning(UserWarning):
     """The half-power band holds too few samples for a reliable Q_eff."""
+
+
+class FitWarning(UserWarning):
+    """The single-mode model does not describe the curve: the parametric Q_eff is unreliable."""
 
 
 class BandEdgeError(AnalysisError):
@@ -71,9 +79,14 @@ class QeffResult:
     grid_step : float
         Median spacing of the frequency grid near the peak [rad/s].
     resolved : bool
-        ``n_in_band >= min_points`` (half-power) or a fit on enough samples.
+        ``n_in_band >= min_points`` (half-power); for the parametric estimate,
+        a fit whose residual is at most ``max_residual`` on a curve that is not
+        record-limited (``zeta_fit omega_n_fit T >= min_decay``).
     omega_n_fit, zeta_fit : float or None
         Parameters of the fitted single-mode model (parametric only) [rad/s, -].
+    fit_residual : float or None
+        RMS misfit of the single-mode model over the fitted samples, as a
+        fraction of the peak amplitude (parametric only).
     """
 
     q_eff: float
@@ -89,6 +102,7 @@ class QeffResult:
     resolved: bool
     omega_n_fit: float | None = None
     zeta_fit: float | None = None
+    fit_residual: float | None = None
 
     @property
     def record_resolution(self) -> float | None:
@@ -103,12 +117,14 @@ class QeffResult:
             "peak_amplitude": self.peak_amplitude, "method": self.method,
             "record_length": self.record_length, "n_in_band": self.n_in_band,
             "grid_step": self.grid_step, "resolved": self.resolved,
-            "omega_n_fit": self.omega_n_fit, "zeta_fit": self.zeta_fit,
+            "omega_n_fit": self.omega_n_fit, "zeta_fit": self.zeta_fit, "fit_residual": self.fit_residual,
         }
 
     def __repr__(self) -> str:
         rec = "" if self.record_length is None else f", T={self.record_length:.6g} s"
         flag = "" if self.resolved else ", UNRESOLVED"
+        if self.fit_residual is not None:
+            rec += f", fit residual {self.fit_residual:.3g}"
         return (f"QeffResult(Q_eff={self.q_eff:.6g}, omega_p={self.omega_peak:.6g} rad/s, "
                 f"band={self.omega_low:.6g}..{self.omega_high:.6g} rad/s ({self.bandwidth:.4g}), "
                 f"method={self.method!r}, {self.n_in_band} samples in band{rec}{flag})")
@@ -256,7 +272,8 @@ def _model_abs(p, w):
 
 
 def parametric(omega, response, *, record_length: float | None = None, search=None,
-               fit_level: float = 0.5, min_points: int = 5) -> QeffResult:
+               fit_level: float = 0.5, min_points: int = 5, max_residual: float = MAX_FIT_RESIDUAL,
+               min_decay: float = MIN_DECAY) -> QeffResult:
     """Q_eff from a single-mode model fitted to the curve around its peak.
 
     Parameters
@@ -277,12 +294,20 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
         than ``min_points``.
     min_points : int
         Minimum number of samples in the fit (>= 4).
+    max_residual : float
+        Largest acceptable RMS misfit of the model over the fitted samples,
+        as a fraction of the peak (default 0.01).
+    min_decay : float
+        Least ``zeta_fit omega_n_fit T`` for a curve that is not limited by the
+        record length T (default 2 pi); checked when ``record_length`` is given.
 
     Returns
     -------
     QeffResult
-        ``method="parametric"``, ``omega_n_fit``, ``zeta_fit``; the band is the
-        model's exact half-power band, so it may lie between grid samples.
+        ``method="parametric"``, ``omega_n_fit``, ``zeta_fit``, ``fit_residual``;
+        the band is the model's exact half-power band, so it may lie between
+        grid samples.  ``resolved=False``, with a :class:`FitWarning`, when the
+        residual exceeds ``max_residual`` or the curve is record-limited.
 
     Raises
     ------
@@ -297,6 +322,17 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
     with :math:`a = \\omega_n^2`, :math:`b = 2\\zeta\\omega_n` is linear in
     (a, b, R).  Q_eff is then that of the fitted curve:
     :math:`\\omega_\\pm^2 = \\omega_n^2(1 - 2\\zeta^2 \\pm 2\\zeta\\sqrt{1-\\zeta^2})`.
+
+    The model is that of a response that has decayed within the record.  A
+    record of length T truncates the fitted mode's impulse response where it
+    has fallen to :math:`e^{-\\zeta\\omega_n T}`; the curve is then the model
+    smeared by the record's :math:`\\mathrm{sinc}` of width :math:`2\\pi/T`.
+    With :math:`\\zeta\\omega_n T < 2\\pi` the model's half-power width
+    :math:`2\\zeta\\omega_n` is below two record bins :math:`2 (2\\pi/T)`: the
+    curve is record-limited (Q_eff at :math:`\\omega_i \\approx \\omega_i^*`), its
+    main lobe is sinc-like (half-power Q_eff :math:`\\approx \\omega T / 5.566`),
+    and the model's Q_eff is not that of the curve.  Use :func:`half_power` on
+    a fine grid there.
     """
     if record_length is not None:
         record_length = _checks.positive("record_length", record_length, AnalysisError)
@@ -304,6 +340,8 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
     if not 0 < fit_level < 1:
         raise AnalysisError(f"fit_level must satisfy 0 < fit_level < 1, got {fit_level}")
     min_points = _checks.count("min_points", min_points, 4, AnalysisError)
+    max_residual = _checks.positive("max_residual", max_residual, AnalysisError)
+    min_decay = _checks.non_negative("min_decay", min_decay, AnalysisError)
     w, r = _curve(omega, response, search)
     a = np.abs(r).astype(float)
     k = _peak(w, a)
@@ -332,6 +370,8 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
             raise AnalysisError(f"the complex single-mode fit gives omega_n^2 = {a_fit:.4g} <= 0: not a resonance")
         wn = math.sqrt(a_fit)
         zeta = abs(b_fit) / (2 * wn)
+        R = sol[2] + 1j * sol[3]
+        misfit = np.abs(R / (a_fit - ws**2 + 1j * b_fit * ws) - rs)
     else:
         wp0 = float(w[k])
         # initial damping from the fit window's width (or a grid step if it is narrow)
@@ -347,6 +387,7 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
         if not res.success:
             raise AnalysisError(f"the single-mode fit did not converge: {res.message}")
         _, wn, zeta = res.x
+        misfit = _model_abs(res.x, ws) - as_
     if not zeta < ZETA_HALF_POWER_LIMIT:
         raise AnalysisError(
             f"the fitted damping ratio {zeta:.4g} is beyond {ZETA_HALF_POWER_LIMIT:.4f}: "
@@ -360,8 +401,23 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
         peak_amp = float(_model_abs(res.x, np.array([wp]))[0])
     n_in = int(np.count_nonzero((w >= w_lo) & (w <= w_hi)))
     bw = w_hi - w_lo
+    residual = float(np.sqrt(np.mean(misfit**2)) / a[k])
+    problems = []
+    if residual > max_residual:
+        problems.append(f"the single-mode model leaves an rms residual of {residual:.3g} of the peak over "
+                        f"{ws.size} samples (max_residual = {max_residual:g})")
+    decay = zeta * wn * record_length if record_length is not None else math.inf
+    if decay < min_decay:
+        problems.append(f"the fitted mode decays by only zeta omega_n T = {decay:.3g} over the record "
+                        f"T = {record_length:.6g} s (< min_decay = {min_decay:.3g}): the curve is record-limited")
+    if problems:
+        warnings.warn(
+            f"parametric Q_eff = {wp / bw:.6g} is unreliable: {'; '.join(problems)}. A record-limited curve "
+            "(omega_i near omega_i*) is sinc-like, not a single-mode resonance: use method='half-power' on a "
+            "fine grid", FitWarning, stacklevel=2,
+        )
     return QeffResult(wp / bw, wp, bw, w_lo, w_hi, peak_amp, "parametric", record_length, n_in,
-                      _grid_step(w, k), True, float(wn), float(zeta))
+                      _grid_step(w, k), not problems, float(wn), float(zeta), residual)
 
 
 def estimate(omega, response, method: str = "half-power", **kwargs) -> QeffResult:

@@ -107,3 +107,47 @@ def test_no_warning_when_resolved():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert Q.half_power(w, amplitude(w)).resolved
+
+
+def record_limited_frf(w, wd, T):
+    """Transform over [0, T] of the undamped impulse response sin(wd t)/wd: the z-frame FRF of a record at
+    omega_i = omega_i* (closed form; |H| ~ sinc((w - wd) T / 2) near wd, half-power Q = wd T / 5.566)."""
+    def seg(a):  # int_0^T e^{i a t} dt
+        return (np.exp(1j * a * T) - 1) / (1j * a)
+    return (seg(wd - w) - seg(-wd - w)) / (2j * wd)
+
+
+def test_parametric_fit_is_flagged_on_a_record_limited_curve():
+    wd, T = 99.87, 20.0
+    x_h = brentq(lambda x: np.sin(x) / x - 1 / np.sqrt(2), 0.5, 2.0)  # sinc half-width, 1.3916
+    q_theory = wd * T / (4 * x_h)  # 358.9
+    w = np.arange(98.0, 102.0, 0.004) + 1e-4  # off wd: no 0/0 sample
+    H = record_limited_frf(w, wd, T)
+    hp = Q.half_power(w, H, record_length=T)
+    assert hp.resolved and hp.q_eff == pytest.approx(q_theory, rel=2e-3)
+    for data in (H, np.abs(H)):  # complex and amplitude fits
+        with pytest.warns(Q.FitWarning, match="residual") as rec:
+            fit = Q.parametric(w, data, record_length=T)
+        assert not fit.resolved and fit.fit_residual > Q.MAX_FIT_RESIDUAL
+        assert "record-limited" in str(rec[0].message) and "UNRESOLVED" in repr(fit)
+        assert abs(fit.q_eff / q_theory - 1) > 0.05  # the Lorentzian answer is wrong here: hence the flag
+    # without T only the residual speaks, and still flags it
+    with pytest.warns(Q.FitWarning, match="residual"):
+        assert not Q.parametric(w, np.abs(H)).resolved
+
+
+def test_parametric_fit_is_resolved_on_a_damping_limited_curve():
+    q = exact_q()[0]
+    w = np.arange(70.0, 130.0, 0.05)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for data in (amplitude(w), 1.0 / (WN**2 - w**2 + 2j * ZETA * WN * w)):
+            fit = Q.parametric(w, data, record_length=20.0)  # zeta omega_n T = 100
+            assert fit.resolved and fit.fit_residual < 1e-8
+            assert fit.q_eff == pytest.approx(q, rel=1e-6)
+            assert fit.q_eff == pytest.approx(Q.half_power(w, data).q_eff, rel=1e-4)
+    # the same curve claimed to come from a record too short for it to decay: flagged
+    with pytest.warns(Q.FitWarning, match="zeta omega_n T = 0.5"):
+        assert not Q.parametric(w, amplitude(w), record_length=0.1).resolved
+    with pytest.raises(AnalysisError, match="max_residual"):
+        Q.parametric(w, amplitude(w), max_residual=0.0)

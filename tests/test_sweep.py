@@ -137,3 +137,23 @@ def test_bad_inputs():
         S.exponential_model(free, "x1", "x2")
     with pytest.raises(AnalysisError, match="stop must be >= start"):
         S.grid(10, 5, 0.1)
+
+
+def test_parametric_sweep_agrees_at_zero_and_is_flagged_at_the_optimum():
+    import warnings
+
+    from febeam.qeff import FitWarning
+
+    kw = dict(duration=20.0, dt=1e-3, force="x1", output="x1")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", FitWarning)
+        fit0 = S.sweep(SDOF, [0.0], S.grid(80, 120, 0.1), method="parametric", **kw).qeff[0][0]
+    hp0 = S.sweep(SDOF, [0.0], S.grid(80, 120, 0.1), **kw).qeff[0][0]
+    assert fit0.resolved and fit0.q_eff == pytest.approx(hp0.q_eff, rel=1e-3)
+    # at omega_i* = 5 the curve is record-limited: half-power follows omega_d T / 5.566 (finite-record theory),
+    # the Lorentzian fit does not (310 against 287), and says so
+    with pytest.warns(FitWarning, match="residual"):
+        fit5 = S.sweep(SDOF, [5.0], S.grid(80, 120, 0.1), method="parametric", **kw).qeff[0][0]
+    hp5 = S.sweep(SDOF, [5.0], S.grid(80, 120, 0.1), **kw).qeff[0][0]
+    assert hp5.resolved and hp5.q_eff == pytest.approx(th.qeff_finite(100 * np.sqrt(1 - 0.05**2), 20.0), rel=0.01)
+    assert not fit5.resolved and fit5.fit_residual > 0.01
