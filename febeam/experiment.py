@@ -311,6 +311,12 @@ def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | No
     k_modes = min(system.n_dof, 6) if n_modes is None else _checks.count("n_modes", n_modes, 1, AnalysisError)
     k_modes = min(k_modes, system.n_dof)
     modal = modes(system, k_modes)
+    if modal.n_rigid:
+        raise AnalysisError(
+            f"model {model.name!r} has {modal.n_rigid} rigid-body mode(s) (omega = 0: free or under-supported "
+            "structure); `febeam run` simulates by exact modal superposition, which does not represent them. "
+            "Support the structure in the model file's [beam] supports, or integrate step by step with "
+            "`febeam simulate MODEL --method newmark`")
     pol = poles(system, k_modes)
     j = exp.target_mode
     if not 1 <= j <= pol.n_modes:

@@ -305,7 +305,8 @@ class ComplexFrequency(Signal):
     amplitude : float
         F0 [N, or m/s^2 for a base acceleration].
     omega0 : float
-        Oscillating part of the complex frequency [rad/s], >= 0.
+        Oscillating part of the complex frequency [rad/s], > 0 (at 0 the
+        load ``sin(0 t)`` vanishes identically).
     omega_i : float
         Decay exponent [rad/s] (0: harmonic).
 
@@ -321,7 +322,9 @@ class ComplexFrequency(Signal):
 
     def __post_init__(self) -> None:
         _checks.finite("amplitude", self.amplitude, AnalysisError)
-        _checks.non_negative("omega0", self.omega0, AnalysisError)
+        if _checks.finite("omega0", self.omega0, AnalysisError) <= 0:
+            raise AnalysisError(f"omega0 must be > 0 rad/s (at omega0 = 0 the load F0 e^(-omega_i t) sin(omega0 t) "
+                                f"is identically zero), got {self.omega0!r}")
         _checks.finite("omega_i", self.omega_i, AnalysisError)
 
     @property
@@ -535,7 +538,7 @@ def T(signal: Signal, omega: float) -> Signal:
         return ToneBurst(signal.amplitude, signal.omega0, signal.cycles, signal.omega_i + w)
     if isinstance(signal, ComplexFrequency):
         return ComplexFrequency(signal.amplitude, signal.omega0, signal.omega_i + w)
-    if isinstance(signal, Harmonic) and signal.phase == 0.0:
+    if isinstance(signal, Harmonic) and signal.phase == 0.0 and signal.omega > 0:
         return ComplexFrequency(signal.amplitude, signal.omega, w)
     if signal.pieces is not None:
         return ExpSignal(tuple(p.shifted(w) for p in signal.pieces), name=f"T[{w:g}]({signal!r})")

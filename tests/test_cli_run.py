@@ -85,3 +85,18 @@ def test_export_writes_modes(tmp_path, capsys):
     assert {"mode_1", "mode_2", "mode_3"} <= set(mesh.point_data) and "mode_4" not in mesh.point_data
     assert main(["export", str(MODELS / "aluminium.toml"), "-o", str(path)]) == 2
     assert "exists" in capsys.readouterr().err
+
+
+def test_run_refuses_a_non_rrd_recording_and_explains_rigid_body_models(tmp_path, capsys):
+    bad = tmp_path / "out.txt"
+    assert main(["run", str(MODELS / "sdof.toml"), "--out", str(tmp_path / "o"), "--rerun", str(bad)]) == 2
+    assert "--rerun must end in .rrd, got" in capsys.readouterr().err
+    assert not bad.exists() and not (tmp_path / "o").exists()
+    # a free-free beam: the error names what `run` can and cannot do and the command that can
+    text = (MODELS / "acrylic.toml").read_text().replace('supports = ["clamped", "free"]', 'supports = ["free", "free"]')
+    free = tmp_path / "free.toml"
+    free.write_text(text)
+    assert main(["run", str(free), "--out", str(tmp_path / "f"), "--duration", "0.2"]) == 2
+    err = capsys.readouterr().err
+    assert "rigid-body mode" in err and "febeam simulate MODEL --method newmark" in err
+    assert "method='newmark'" not in err  # run has no such option

@@ -131,3 +131,17 @@ def test_spawn_without_rerun_is_refused(capsys):
     assert main(["simulate", "models/sdof.toml", "--spawn"]) == 2
     err = capsys.readouterr().err
     assert "--rerun" in err and err.count("\n") == 1
+
+
+def test_bad_input_is_refused_not_run(tmp_path, capsys):
+    # omega0 = 0 would be an all-zero load
+    assert main(["simulate", "models/sdof.toml", "--signal", "cf", "--omega0", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "omega0 must be > 0" in err and len(err.strip().splitlines()) == 1
+    # a Rerun recording only into a .rrd, as --out checks its extension (before any work is done)
+    bad = tmp_path / "out.txt"
+    assert main(["simulate", "models/sdof.toml", "--rerun", str(bad)]) == 2
+    assert "--rerun must end in .rrd, got" in capsys.readouterr().err
+    assert not bad.exists()
+    assert main(["simulate", "models/sdof.toml", "--out", str(tmp_path / "x.txt")]) == 2
+    assert "--out must end in .npz or .csv" in capsys.readouterr().err

@@ -76,3 +76,13 @@ def test_bad_burst_arguments_name_the_argument(bad):
     kw = dict(amplitude=1.0, omega0=100.0, cycles=4) | bad
     with pytest.raises(AnalysisError, match=next(iter(bad))):
         ToneBurst(**kw)
+
+
+def test_complex_frequency_refuses_omega0_zero_which_is_an_all_zero_load():
+    with pytest.raises(AnalysisError, match="omega0 must be > 0 rad/s .*identically zero.*got 0"):
+        ComplexFrequency(1.0, 0.0, 5.0)
+    with pytest.raises(AnalysisError, match="omega0 must be > 0"):
+        ComplexFrequency(1.0, -3.0)
+    # T of a zero-frequency harmonic (a constant times sin 0 = 0) still works, without that class
+    t = np.linspace(0.0, 1.0, 11)
+    assert np.all(T(Harmonic(1.0, 0.0), 2.0)(t) == 0.0)

@@ -30,7 +30,11 @@ def run(args: argparse.Namespace) -> int:
         raise FebeamError(f"--output must end in .vtu, got {str(path)!r}")
     if path.exists() and not args.force:
         raise FebeamError(f"{path} exists; pass --force to overwrite it")
-    modal = modes(model.system, min(args.modes, model.system.n_dof))
+    n_max = model.system.n_dof
+    if args.modes > n_max:
+        raise FebeamError(f"--modes must be at most {n_max} (the number of free DOFs of {model.name!r}), "
+                          f"got {args.modes}")
+    modal = modes(model.system, args.modes)
     write_modes_vtu(model.system, modal, path)
     print(f"wrote {modal.n_modes} mode shapes of {model.name} to {path}")
     for j, w in enumerate(modal.omega, start=1):

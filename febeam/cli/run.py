@@ -91,6 +91,8 @@ def run(args: argparse.Namespace) -> int:
     """Run the model's experiment and write the output folder; return the exit code."""
     from ..experiment import run_experiment
 
+    if args.rerun is not None and not args.rerun.endswith(".rrd"):
+        raise FebeamError(f"--rerun must end in .rrd, got {args.rerun!r}")
     model = load(args)
     folder = Path(args.out) if args.out else Path("febeam-out") / model.name
     _check_folder(folder, args.force)

@@ -132,9 +132,11 @@ def run(args: argparse.Namespace) -> int:
     points = [_location(o) for o in args.output] if args.output else [ex.output if ex else "tip"]
     frame = "absolute" if args.absolute else "relative"
     outputs = [Output(p, args.quantity, frame) for p in points]
-    t = time_grid(duration, dt)
     if args.spawn and not args.rerun:
         raise ModelError("--spawn needs --rerun PATH (the recording to show)")
+    check_suffix("--rerun", args.rerun, (".rrd",))
+    check_suffix("--out", args.out, (".npz", ".csv"))
+    t = time_grid(duration, dt)
     animate = bool(args.rerun) and len(t) * model.system.n_dof <= FIELD_LIMIT
     if args.rerun and not animate:
         print(f"note: no animation in the recording: the displacement field would hold {len(t)} x "
@@ -185,6 +187,12 @@ def record(args: argparse.Namespace, system, load_, t, output: Output, omega_i: 
                        progress="simulate (recording)")
     return record_transient(res, args.rerun, system=system if animate else None, output=next(iter(res.outputs)),
                             omega_i=omega_i, spawn=args.spawn, load_unit=load_unit)
+
+
+def check_suffix(option: str, path: str | None, allowed: tuple[str, ...]) -> None:
+    """Refuse ``path`` (given to ``option``) unless it ends in one of ``allowed``; None passes."""
+    if path is not None and not any(str(path).endswith(a) for a in allowed):
+        raise ModelError(f"{option} must end in {' or '.join(allowed)}, got {str(path)!r}")
 
 
 def write_series(path: str, res, meta: dict) -> None:
