@@ -16,8 +16,8 @@ from .transient import (
     BaseExcitation, CentralDifference, ExactModal, GeneralizedAlpha, HHT, NodalLoad, Newmark, Output,
     PointForce, TransientResult, simulate, time_grid,
 )
-from .spectral import FRF, Spectrum, frf, spectrum, target_signal
-from .qeff import BandEdgeError, QeffResult, ResolutionWarning
+from .spectral import FRF, NarrowbandLoadError, Spectrum, frf, spectrum, target_signal
+from .qeff import BandEdgeError, FitWarning, QeffResult, ResolutionWarning
 from .sweep import RecordSweepResult, SweepResult, record_length_sweep
 # The functions febeam.qeff.qeff and febeam.sweep.sweep are not lifted here: their
 # names would hide the modules febeam.qeff and febeam.sweep.
@@ -36,7 +36,7 @@ __all__ = [
     "simulate", "time_grid", "TransientResult", "PointForce", "NodalLoad", "BaseExcitation", "Output",
     "ExactModal", "Newmark", "HHT", "GeneralizedAlpha", "CentralDifference",
     "FRF", "Spectrum", "frf", "spectrum", "target_signal",
-    "QeffResult", "BandEdgeError", "ResolutionWarning",
+    "QeffResult", "BandEdgeError", "ResolutionWarning", "FitWarning", "NarrowbandLoadError",
     "SweepResult", "RecordSweepResult", "record_length_sweep",
     "RunResult", "run_experiment",
 ]
