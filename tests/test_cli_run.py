@@ -100,3 +100,34 @@ def test_run_refuses_a_non_rrd_recording_and_explains_rigid_body_models(tmp_path
     err = capsys.readouterr().err
     assert "rigid-body mode" in err and "febeam simulate MODEL --method newmark" in err
     assert "method='newmark'" not in err  # run has no such option
+
+
+def _read_xdmf(path):
+    with meshio.xdmf.TimeSeriesReader(path) as reader:
+        points, cells = reader.read_points_cells()
+        steps = [reader.read_data(k) for k in range(reader.num_steps)]
+    return points, cells, [s[0] for s in steps], [s[1] for s in steps]
+
+
+def test_run_writes_the_deflection_at_omega_i_star_as_xdmf(tmp_path, capsys):
+    out = tmp_path / "acr"
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), "--duration", "1.0", "--dt", "2e-4",
+                 "--no-figures", "--no-rerun"]) == 0
+    capsys.readouterr()
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["files"]["deflection_xdmf"] == str(out / "deflection.xdmf")
+    points, cells, times, data = _read_xdmf(out / "deflection.xdmf")
+    # 40 elements: 41 nodes on the x axis from 0 to L = 0.130 m, 40 line cells
+    assert points.shape == (41, 3) and np.allclose(points[:, 1:], 0) and points[-1, 0] == np.float64(0.130)
+    assert cells[0].type == "line" and len(cells[0].data) == 40
+    # animation frames: 16 per period of omega0 = 534.1 rad/s on the 2e-4 s grid of 0..1 s
+    stride = round(2 * np.pi / 534.1 / 16 / 2e-4)
+    assert len(times) == len(range(0, 5001, stride))
+    np.testing.assert_allclose(times, np.arange(0, 5001, stride) * 2e-4, rtol=0, atol=1e-12)
+    w = np.array([d["w"] for d in data])
+    assert np.all(w[:, 0] == 0)  # the clamp
+    np.testing.assert_array_equal(np.array([d["deflection"] for d in data])[:, :, 2], w)
+    # the tip column is the omega_i* response x at those times
+    key = f"{summary['omega_i_star']:.6g}".replace(".", "_")
+    x = np.load(out / "timeseries.npz")[f"x_omega_i_{key}"]
+    np.testing.assert_allclose(w[:, -1], x[::stride], rtol=0, atol=1e-9 * np.abs(x).max())

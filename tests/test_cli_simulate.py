@@ -145,3 +145,37 @@ def test_bad_input_is_refused_not_run(tmp_path, capsys):
     assert not bad.exists()
     assert main(["simulate", "models/sdof.toml", "--out", str(tmp_path / "x.txt")]) == 2
     assert "--out must end in .npz or .csv" in capsys.readouterr().err
+
+
+def test_xdmf_time_series_of_a_beam(tmp_path, capsys):
+    import meshio
+
+    xdmf, npz = tmp_path / "d.xdmf", tmp_path / "s.npz"
+    assert main(["simulate", "models/aluminium.toml", "--duration", "0.05", "--dt", "1e-5", "--omega-i", "1.9",
+                 "--output", "tip", "--output", "0.066", "--xdmf", str(xdmf), "--out", str(npz)]) == 0
+    assert f"wrote {xdmf}" in capsys.readouterr().out
+    with meshio.xdmf.TimeSeriesReader(xdmf) as reader:
+        points, cells = reader.read_points_cells()
+        steps = [reader.read_data(k) for k in range(reader.num_steps)]
+    assert len(points) == 41 and cells[0].type == "line" and len(cells[0].data) == 40
+    # 5001 samples, at most 2000 steps: stride ceil(5001 / 2000) = 3
+    assert len(steps) == len(range(0, 5001, 3))
+    with np.load(npz) as d:
+        cols = {k: d[k] for k in d.files}
+    t, tip = cols["t"], cols["tip_displacement"]
+    times = np.array([s[0] for s in steps])
+    np.testing.assert_allclose(times, t[::3], rtol=0, atol=1e-12)
+    w = np.array([s[1]["w"] for s in steps])
+    assert np.all(w[:, 0] == 0)
+    np.testing.assert_allclose(w[:, -1], tip[::3], rtol=0, atol=1e-9 * np.abs(tip).max())
+    # node 20 sits at x = 20 * 0.132 / 40 = 0.066 m
+    mid_key = next(k for k in cols if "0.066" in k)
+    np.testing.assert_allclose(w[:, 20], cols[mid_key][::3], rtol=0, atol=1e-9 * np.abs(tip).max())
+
+
+def test_xdmf_needs_a_beam_and_the_suffix(tmp_path, capsys):
+    assert main(["simulate", "models/sdof.toml", "--xdmf", str(tmp_path / "d.xdmf")]) == 2
+    assert "--xdmf needs a beam model" in capsys.readouterr().err
+    assert main(["simulate", "models/aluminium.toml", "--xdmf", str(tmp_path / "d.vtu")]) == 2
+    assert "--xdmf must end in .xdmf" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())

@@ -78,3 +78,26 @@ def test_export_rejects_mismatched_arrays(tmp_path, cantilever):
     with pytest.raises(AnalysisError, match="u must have shape"):
         write_deflection_xdmf(system, np.arange(3.0), np.zeros((3, 5)), tmp_path / "x.xdmf")
     assert not (tmp_path / "x.xdmf").exists()
+
+
+def test_nodal_deflection_xdmf_round_trips_and_rejects_bad_input(tmp_path, cantilever):
+    from febeam.viz.export import write_nodal_deflection_xdmf
+
+    system, _ = cantilever
+    n_points = len(system.mesh.node_x)
+    t = np.linspace(0.0, 1.0, 7)
+    w = np.outer(np.sin(t), system.mesh.node_x**2)  # any nodal field
+    path = write_nodal_deflection_xdmf(system, t, w, tmp_path / "w.xdmf", max_steps=None)
+    with meshio.xdmf.TimeSeriesReader(path) as reader:
+        points, cells = reader.read_points_cells()
+        got = [reader.read_data(k) for k in range(reader.num_steps)]
+    assert len(points) == n_points and len(cells[0].data) == n_points - 1
+    np.testing.assert_allclose([g[0] for g in got], t)
+    np.testing.assert_allclose(np.array([g[1]["w"] for g in got]), w)
+    with pytest.raises(AnalysisError, match="w must have shape"):
+        write_nodal_deflection_xdmf(system, t, w[:, :-1], tmp_path / "bad.xdmf")
+    with pytest.raises(AnalysisError, match="must end in .xdmf"):
+        write_nodal_deflection_xdmf(system, t, w, tmp_path / "bad.txt")
+    with pytest.raises(AnalysisError, match="increasing"):
+        write_nodal_deflection_xdmf(system, t[::-1], w, tmp_path / "bad.xdmf")
+    assert not (tmp_path / "bad.xdmf").exists() and not (tmp_path / "bad.txt").exists()

@@ -3,7 +3,9 @@
 Loads (and calibrates) the model, prints its modes and complex poles,
 simulates the tone burst at omega_i = 0, at omega_i* of the target mode and at
 any further omega_i, estimates Q_eff of each, and writes figures, a Rerun
-recording, the time series and a JSON summary into an output folder
+recording, the time series, the mode shapes (``modes.vtu``, beams) and the
+deflection of the omega_i* run at the animation frames (``deflection.xdmf``,
+an XDMF time series for ParaView) and a JSON summary into an output folder
 (default ``febeam-out/<model name>``).  Every file is written under a
 temporary name and renamed; an existing, non-empty folder is refused unless
 ``--force`` is given.
@@ -67,6 +69,11 @@ def _write_timeseries(run, path: Path) -> Path:
     return path
 
 
+def _target_simulation(run):
+    """The simulation at omega_i* of the target mode."""
+    return min(run.simulations, key=lambda s: abs(s.omega_i - run.omega_i_star))
+
+
 def _summary(run, model, files: dict) -> dict:
     pol = run.poles
     return {
@@ -126,6 +133,13 @@ def run(args: argparse.Namespace) -> int:
         from ..viz.export import write_modes_vtu
 
         files["modes_vtu"] = write_modes_vtu(result.system, result.modal, folder / "modes.vtu")
+    best = _target_simulation(result)
+    if best.w_frames is not None:
+        from ..viz.export import write_nodal_deflection_xdmf
+
+        files["deflection_xdmf"] = write_nodal_deflection_xdmf(result.system, best.t[best.frame_index],
+                                                               best.w_frames, folder / "deflection.xdmf",
+                                                               max_steps=None)
     files["timeseries"] = _write_timeseries(result, folder / "timeseries.npz")
     summary = _summary(result, model, files)
     files["summary"] = folder / "summary.json"

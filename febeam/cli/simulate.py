@@ -15,6 +15,9 @@ system (``shift = omega_i``, section 2.2), so that z is computed directly and
 x = e^(-omega_i t) z; with the exact method that equals the series of
 ``--out`` to round-off, with a step-by-step method to within its
 discretisation error.  ``--spawn`` also opens a viewer when one can start.
+
+``--xdmf PATH`` (beam models) writes the physical deflection of every node
+as an XDMF time series for ParaView (at most 2000 evenly strided steps).
 """
 
 from __future__ import annotations
@@ -60,6 +63,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", metavar="PATH", help="write the time series to PATH (.npz or .csv)")
     parser.add_argument("--rerun", metavar="PATH", help="write a Rerun recording (.rrd) of x, z, F, f at the first "
                         "output point and the animated structure")
+    parser.add_argument("--xdmf", metavar="PATH", help="write the deflection of every node as an XDMF time series "
+                        "(.xdmf, ParaView; beam models; at most 2000 evenly strided steps)")
     parser.add_argument("--spawn", action="store_true",
                         help="with --rerun: also open a Rerun viewer, when a display and the 'rerun' executable "
                         "are available")
@@ -136,22 +141,34 @@ def run(args: argparse.Namespace) -> int:
         raise ModelError("--spawn needs --rerun PATH (the recording to show)")
     check_suffix("--rerun", args.rerun, (".rrd",))
     check_suffix("--out", args.out, (".npz", ".csv"))
+    check_suffix("--xdmf", args.xdmf, (".xdmf",))
+    if args.xdmf and model.system.mesh is None:
+        raise ModelError(f"--xdmf needs a beam model (a deflection along a mesh); {model.name!r} is a lumped system")
     t = time_grid(duration, dt)
+    if args.xdmf and len(t) * model.system.n_dof > FIELD_LIMIT:
+        raise ModelError(f"--xdmf needs the displacement field, {len(t)} x {model.system.n_dof} values (at most "
+                         f"{FIELD_LIMIT}); shorten --duration or raise --dt")
     animate = bool(args.rerun) and len(t) * model.system.n_dof <= FIELD_LIMIT
     if args.rerun and not animate:
         print(f"note: no animation in the recording: the displacement field would hold {len(t)} x "
               f"{model.system.n_dof} values (at most {FIELD_LIMIT}); shorten --duration or raise --dt",
               file=sys.stderr)
     reuse = bool(args.rerun) and args.quantity == "displacement" and omega_i == 0.0
-    res = simulate(model.system, load_, t, method=args.method, outputs=outputs, field=animate and reuse,
-                   progress=f"simulate {model.name}")
+    res = simulate(model.system, load_, t, method=args.method, outputs=outputs,
+                   field=(animate and reuse) or bool(args.xdmf), progress=f"simulate {model.name}")
     meta = {"model": model.name, "excitation": excitation, "signal": signal, "omega0": float(omega0),
             "omega_i": float(omega_i), "cycles": int(cycles), "amplitude": float(amplitude),
             "method": res.method, "dt": float(res.dt), "duration": float(t[-1])}
     if args.out:
         write_series(args.out, res, meta)
+    if args.xdmf:
+        from ..viz.export import write_deflection_xdmf
+
+        write_deflection_xdmf(model.system, res.t, res.displacement, args.xdmf)
     summary = {"model": model.name, "meta": meta, "outputs": res.summary(),
                "counters": {k: v for k, v in res.counters.items() if isinstance(v, (int, float, str))}}
+    if args.xdmf:
+        summary["xdmf"] = str(args.xdmf)
     if args.rerun:
         info = record(args, model.system, load_, t, Output(points[0], "displacement", frame), omega_i,
                       res if reuse else None, animate, "m/s^2" if excitation == "base" else "N")
@@ -168,6 +185,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"  wrote {args.out}")
         if args.rerun:
             print(f"  wrote {args.rerun}")
+        if args.xdmf:
+            print(f"  wrote {args.xdmf}")
     return 0
 
 

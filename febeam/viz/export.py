@@ -127,11 +127,63 @@ def write_deflection_xdmf(
         raise AnalysisError(f"max_steps must be an integer >= 1 or None, got {max_steps!r}")
     stride = 1 if max_steps is None else max(1, int(np.ceil(len(t) / int(max_steps))))
     keep = np.arange(0, len(t), stride)
+    return write_nodal_deflection_xdmf(system, t[keep], nodal_deflection(system, u[keep]), path, max_steps=None)
+
+
+def write_nodal_deflection_xdmf(
+    system: LinearSystem,
+    t: np.ndarray,
+    w: np.ndarray,
+    path: str | os.PathLike,
+    *,
+    max_steps: int | None = 2000,
+) -> Path:
+    """Write a deflection already sampled at the nodes as an XDMF time series.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The simulated system (its mesh gives the geometry).
+    t : array_like, shape (n_t,)
+        Times [s], increasing.
+    w : array_like, shape (n_t, n_points)
+        Deflection at the points of :func:`febeam.viz.shapes.node_positions`
+        [m] (beam nodes, supported ones included; a chain's masses), time
+        along axis 0 -- e.g. ``Simulation.w_frames`` of :mod:`febeam.experiment`.
+    path : str or path-like
+        Output file, ending in ``.xdmf`` (data inline, one complete file).
+    max_steps : int or None
+        Write at most this many steps, evenly strided (None: every step).
+
+    Returns
+    -------
+    Path
+        The file written (atomically).
+
+    Notes
+    -----
+    Each step holds point data ``deflection`` (vector (0, 0, w) [m]) and ``w`` [m].
+    """
+    import meshio
+
+    t = np.asarray(t, dtype=float)
+    w = np.asarray(w, dtype=float)
+    if not str(path).endswith(".xdmf"):
+        raise AnalysisError(f"path must end in .xdmf, got {str(path)!r}")
+    if t.ndim != 1 or len(t) < 1 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise AnalysisError(f"t must be a 1-D array of increasing, finite times, got shape {t.shape}")
     points, cells = _points_cells(system)
-    w = nodal_deflection(system, u[keep])
+    if w.shape != (len(t), len(points)):
+        raise AnalysisError(f"w must have shape (n_t, n_points) = ({len(t)}, {len(points)}), got {w.shape}")
+    if not np.all(np.isfinite(w)):
+        raise AnalysisError("w must be finite")
+    if max_steps is not None and (isinstance(max_steps, bool) or int(max_steps) < 1):
+        raise AnalysisError(f"max_steps must be an integer >= 1 or None, got {max_steps!r}")
+    stride = 1 if max_steps is None else max(1, int(np.ceil(len(t) / int(max_steps))))
+    keep = np.arange(0, len(t), stride)
     with atomic_path(path, suffix=".xdmf") as tmp:
         with meshio.xdmf.TimeSeriesWriter(tmp, data_format="XML") as writer:
             writer.write_points_cells(points, cells)
-            for k, tk in enumerate(t[keep]):
-                writer.write_data(float(tk), point_data={"deflection": _up(w[k]), "w": w[k]})
+            for k in keep:
+                writer.write_data(float(t[k]), point_data={"deflection": _up(w[k]), "w": w[k].copy()})
     return Path(path)
