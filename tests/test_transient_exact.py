@@ -115,3 +115,89 @@ def test_z_system_on_a_long_record_stays_finite():
     assert np.all(np.isfinite(zz))
     # undamped resonance in z: amplitude grows linearly, t / (2 m wr) at the end (wr* = 99.87)
     assert np.abs(zz[-2000:]).max() == pytest.approx(200.0 / (2 * wr), rel=1e-3)
+
+
+def _decoupled_system():
+    """x1 on its own spring (omega = 5 rad/s), x2-x3 a grounded 2-DOF chain (Table 8); Rayleigh damping."""
+    from febeam.system import LinearSystem
+
+    m1, m2, k1, k2 = 2.0, 0.5, 600.0, 3000.0
+    M = np.diag([1.0, m1, m2])
+    K = np.array([[25.0, 0, 0], [0, k1 + k2, -k2], [0, -k2, k2]])
+    return LinearSystem(M=M, K=K, dof_labels=("x1", "x2", "x3"), name="decoupled").with_rayleigh(0.1, 2e-4)
+
+
+@pytest.mark.parametrize("damping", ["rayleigh", "modal"])
+def test_band_leaving_out_an_unexcited_mode_is_the_full_solution(damping):
+    sys_ = _decoupled_system()
+    if damping == "modal":  # distinct ratios: the kept modes must keep their own (modes 2 and 3, not 1 and 2)
+        from febeam.damping import with_modal_damping
+
+        sys_ = with_modal_damping(sys_, (0.3, 0.02, 0.05))
+    w = febeam.modes(sys_).omega
+    assert w[0] == pytest.approx(5.0) and w[1] > 10.0  # the decoupled mode is the lowest
+    t = time_grid(3.0, 1e-3)
+    load = PointForce(ToneBurst(1.0, 40.0, 6), at="x3")
+    band = ExactModal(band=(10.0, 200.0))
+    r = simulate(sys_, load, t, method=band, outputs=["x2", "x3", "x1"])
+    ref = reference(sys_, load, t, outputs=["x2", "x3", "x1"])
+    assert r.counters["modes"] == 2
+    for k, name in enumerate(("x2_displacement", "x3_displacement")):
+        assert rel_err(r[name], ref[:, k]) < REL
+    assert np.abs(r["x1_displacement"]).max() == 0.0
+
+
+def test_band_on_a_beam_with_an_antisymmetric_load_drops_the_symmetric_first_mode():
+    # Pinned-pinned beam, equal and opposite forces at L/4 and 3L/4: the symmetric modes 1, 3, ... are not excited.
+    beam = febeam.Beam.rectangular(1.0, 0.02, 0.01, 70e9, 2700.0, n_elements=20, supports=("pinned", "pinned"))
+    sys_ = beam.system().with_rayleigh(1.0, 1e-6)
+    w = febeam.modes(sys_, 4).omega
+    sig = ToneBurst(1.0, 1.2 * w[1], 8)
+    loads = [PointForce(sig, at=0.25), PointForce(ToneBurst(-1.0, 1.2 * w[1], 8), at=0.75)]
+    t = time_grid(0.2, 2e-5)
+    full = simulate(sys_, loads, t, method="exact", outputs=[0.25])
+    ref = reference(sys_, loads, t, outputs=[0.25])
+    banded = simulate(sys_, loads, t, method=ExactModal(band=(0.5 * (w[0] + w[1]), 200 * sig.omega0 * (1 + 1 / 8))),
+                      outputs=[0.25])
+    name = next(iter(full.outputs))
+    assert rel_err(full[name], ref[:, 0]) < 1e-7
+    assert banded.counters["modes"] == full.counters["modes"] - 1
+    assert rel_err(banded[name], ref[:, 0]) < 1e-7
+    assert rel_err(banded[name], full[name]) < 1e-9
+
+
+def test_band_static_correction_stands_for_an_excited_mode_below_the_band():
+    # A slow load (burst at 1 rad/s, spectrum up to 1.5 rad/s) on the 2-DOF chain, band above mode 1
+    # (15.4 rad/s): mode 1 answers quasi-statically, so the static correction of the modes left out
+    # leaves an error ~ (1.5 / 15.4)^2 of mode 1's share (its dynamic amplification 1 / (1 - r^2) - 1).
+    sys_ = febeam.chain([2.0, 0.5], [600.0, 3000.0]).with_rayleigh(0.05, 1e-4)
+    t = time_grid(10.0, 1e-3)
+    load = PointForce(ToneBurst(1.0, 1.0, 2), at="x2")
+    ref = reference(sys_, load, t, outputs=["x2"])[:, 0]
+    with_static = simulate(sys_, load, t, method=ExactModal(band=(20.0, 1e3)), outputs=["x2"])["x2_displacement"]
+    without = simulate(sys_, load, t, method=ExactModal(band=(20.0, 1e3), static_correction=False),
+                       outputs=["x2"])["x2_displacement"]
+    assert rel_err(with_static, ref) < 2 * (1.5 / 15.4) ** 2
+    assert rel_err(without, ref) > 0.5
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"band": (5.0, 1.0)}, "band\\[0\\] < band\\[1\\]"),
+    ({"band": (-1.0, 1.0)}, "band\\[0\\] must be >= 0"),
+    ({"band": 3.0}, "band must be a pair"),
+    ({"band": (1.0, 2.0), "n_modes": 3}, "not both"),
+])
+def test_band_bad_input(kw, match):
+    from febeam.errors import AnalysisError
+
+    with pytest.raises(AnalysisError, match=match):
+        ExactModal(**kw)
+
+
+def test_band_without_a_mode_is_refused():
+    from febeam.errors import AnalysisError
+
+    sys_ = febeam.chain([2.0, 0.5], [600.0, 3000.0]).with_rayleigh(0.05, 1e-4)
+    with pytest.raises(AnalysisError, match="holds no natural frequency"):
+        simulate(sys_, PointForce(ToneBurst(1.0, 10.0, 2), at="x2"), time_grid(0.1, 1e-3),
+                 method=ExactModal(band=(20.0, 80.0)))

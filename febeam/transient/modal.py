@@ -19,7 +19,7 @@ The integral is evaluated
   exact to round-off for piecewise-linear loads.
 
 The recurrence itself runs in compiled code (``scipy.signal.lfilter``).
-Modes left out (by count or frequency) are represented by a static
+Modes left out (by count, maximum frequency or a frequency band) are represented by a static
 (residual-flexibility) correction of the displacement,
 :math:`(K^{-1} - \\sum_{kept} \\phi_j\\phi_j^T/\\omega_j^2) f(t)`.
 """
@@ -91,7 +91,8 @@ class FirstOrderModes:
     omega_kept: float
 
 
-def _zeta(system: LinearSystem, omega: np.ndarray, n_rigid: int) -> np.ndarray:
+def _zeta(system: LinearSystem, omega: np.ndarray, elastic: np.ndarray) -> np.ndarray:
+    """Damping ratio of each kept mode; ``elastic`` is its 0-based elastic mode number (-1 for rigid ones)."""
     d = system.damping
     if system.C is None:
         return np.zeros_like(omega)
@@ -103,13 +104,29 @@ def _zeta(system: LinearSystem, omega: np.ndarray, n_rigid: int) -> np.ndarray:
     if isinstance(d, ModalDamping):
         zs = np.asarray(d.zeta, dtype=float)
         z = np.zeros_like(omega)
-        el = np.arange(len(omega)) - n_rigid
-        z[n_rigid:] = zs[np.minimum(el[n_rigid:], len(zs) - 1)]
+        el = elastic >= 0
+        z[el] = zs[np.minimum(elastic[el], len(zs) - 1)]
         return z
     raise AnalysisError("internal: _zeta needs proportional damping")
 
 
-def _select_modes(system: LinearSystem, n_modes: int | None, omega_max: float | None, load_omega: float | None):
+def _select_modes(system: LinearSystem, n_modes: int | None, omega_max: float | None, load_omega: float | None,
+                  band: tuple[float, float] | None = None):
+    """The kept modes and the 0-based elastic mode number of each (-1 for a rigid-body mode)."""
+    if band is None:
+        res = _lowest_modes(system, n_modes, omega_max, load_omega)
+        return res, np.arange(res.n_modes) - res.n_rigid
+    lo, hi = band
+    res = _lowest_modes(system, None, hi, load_omega)
+    numbers = np.arange(res.n_modes) - res.n_rigid
+    keep = np.flatnonzero((res.omega >= lo) & (res.omega <= hi))
+    if keep.size == 0:
+        raise AnalysisError(f"band = ({lo:g}, {hi:g}) rad/s holds no natural frequency of {system.name!r} "
+                            f"(lowest {res.omega[0]:.6g}, highest found {res.omega[-1]:.6g} rad/s)")
+    return _take(res, keep), numbers[keep]
+
+
+def _lowest_modes(system: LinearSystem, n_modes: int | None, omega_max: float | None, load_omega: float | None):
     n_dof = system.n_dof
     if n_modes is not None:
         return compute_modes(system, min(n_modes, n_dof))
@@ -127,15 +144,16 @@ def _select_modes(system: LinearSystem, n_modes: int | None, omega_max: float | 
             keep = max(keep, 1)
             if keep == res.n_modes:
                 return res
-            return _take(res, keep)
+            return _take(res, np.arange(keep))
         n = min(2 * n, limit)
 
 
-def _take(res, k):
+def _take(res, idx: np.ndarray):
+    """The modes ``idx`` (increasing indices) of a ModalResult."""
     from dataclasses import replace
 
-    return replace(res, omega=res.omega[:k], shapes=res.shapes[:, :k], participation=res.participation[:k],
-                   effective_mass=res.effective_mass[:k], n_rigid=min(res.n_rigid, k))
+    return replace(res, omega=res.omega[idx], shapes=res.shapes[:, idx], participation=res.participation[idx],
+                   effective_mass=res.effective_mass[idx], n_rigid=int(np.count_nonzero(idx < res.n_rigid)))
 
 
 def _static_solver(system: LinearSystem):
@@ -152,12 +170,12 @@ def _static_solver(system: LinearSystem):
 
 
 def proportional_modes(system: LinearSystem, n_modes=None, omega_max=None, load_omega=None,
-                       static_correction=True) -> FirstOrderModes:
+                       static_correction=True, band=None) -> FirstOrderModes:
     """First-order modal form from the undamped modes (classical damping)."""
-    res = _select_modes(system, n_modes, omega_max, load_omega)
+    res, numbers = _select_modes(system, n_modes, omega_max, load_omega, band)
     w = res.omega
     Phi = res.shapes
-    z = _zeta(system, w, res.n_rigid)
+    z = _zeta(system, w, numbers)
     lam, weight, cols, cin = [], [], [], []
     pairs = []  # (index into lam of a, index of b or None, mode)
     for j in range(len(w)):
@@ -275,17 +293,30 @@ class ExactModal(Integrator):
         well-conditioned beam eigensolver, plus the static correction.  (A
         dense eigensolution of a fine beam mesh loses accuracy like
         ``eps (omega_max / omega_1)^2``, about 1e-7 at 40 elements.)
+    band : (float, float), optional
+        Keep the modes with ``band[0] <= omega <= band[1]`` [rad/s]
+        (0 <= band[0] < band[1]); exclusive of ``n_modes`` and ``omega_max``.
+        The modes below the band are left out as well as those above it:
+        the static correction then stands for both (exact for modes the
+        load does not excite; a quasi-static approximation for excited ones).
     static_correction : bool
         Add the residual flexibility of the truncated modes to the displacement.
     hold : {"auto", "foh"}
         ``"auto"``: closed form for signals that have one, first-order hold
         of the samples otherwise; ``"foh"``: first-order hold for every load.
+
+    Notes
+    -----
+    With kept modes :math:`\mathcal{K}` the displacement is
+    :math:`x = \sum_{j\in\mathcal{K}} \phi_j q_j(t) + (K^{-1} - \sum_{j\in\mathcal{K}}
+    \phi_j\phi_j^T/\omega_j^2) f(t)`, whatever modes (low, high or both) are left out.
     """
 
     n_modes: int | None = None
     omega_max: float | None = None
     static_correction: bool = True
     hold: str = "auto"
+    band: tuple[float, float] | None = None
     name = "exact"
 
     def __post_init__(self) -> None:
@@ -294,6 +325,19 @@ class ExactModal(Integrator):
         if self.omega_max is not None:
             _checks.positive("omega_max", self.omega_max, AnalysisError)
         _checks.one_of("hold", self.hold, HOLDS, AnalysisError)
+        if self.band is not None:
+            try:
+                lo, hi = self.band
+            except (TypeError, ValueError):
+                raise AnalysisError(f"band must be a pair (omega_lo, omega_hi) [rad/s], got {self.band!r}") from None
+            lo = _checks.non_negative("band[0]", lo, AnalysisError)
+            hi = _checks.positive("band[1]", hi, AnalysisError)
+            if not lo < hi:
+                raise AnalysisError(f"band must satisfy band[0] < band[1], got {self.band!r}")
+            if self.n_modes is not None or self.omega_max is not None:
+                raise AnalysisError("give band or n_modes/omega_max, not both "
+                                    f"(band={self.band!r}, n_modes={self.n_modes!r}, omega_max={self.omega_max!r})")
+            object.__setattr__(self, "band", (lo, hi))
 
     def first_order_modes(self, problem: Problem) -> FirstOrderModes:
         """The modal form this integrator uses for ``problem``."""
@@ -304,9 +348,10 @@ class ExactModal(Integrator):
             load_omega = None if any(f is None for f in freqs) else max(freqs, default=0.0)
             if load_omega is None:
                 load_omega = math.pi / problem.dt  # Nyquist of the sampled loads
-            return proportional_modes(system, self.n_modes, self.omega_max, load_omega, self.static_correction)
-        if self.n_modes is not None or self.omega_max is not None:
-            raise AnalysisError("mode truncation (n_modes, omega_max) needs proportional damping; "
+            return proportional_modes(system, self.n_modes, self.omega_max, load_omega, self.static_correction,
+                                      self.band)
+        if self.n_modes is not None or self.omega_max is not None or self.band is not None:
+            raise AnalysisError("mode truncation (n_modes, omega_max, band) needs proportional damping; "
                                 "this system has a general C and keeps every complex mode")
         return state_space_modes(system)
 
