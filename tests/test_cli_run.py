@@ -93,7 +93,8 @@ def test_run_refuses_a_non_rrd_recording_and_explains_rigid_body_models(tmp_path
     assert "--rerun must end in .rrd, got" in capsys.readouterr().err
     assert not bad.exists() and not (tmp_path / "o").exists()
     # a free-free beam: the error names what `run` can and cannot do and the command that can
-    text = (MODELS / "acrylic.toml").read_text().replace('supports = ["clamped", "free"]', 'supports = ["free", "free"]')
+    text = (MODELS / "acrylic.toml").read_text()
+    text = text.replace('supports = ["clamped", "free"]', 'supports = ["free", "free"]')
     free = tmp_path / "free.toml"
     free.write_text(text)
     assert main(["run", str(free), "--out", str(tmp_path / "f"), "--duration", "0.2"]) == 2
