@@ -250,3 +250,12 @@ def test_large_beam_general_path_keeps_low_poles_accurate():
     assert got.method == "state-space"
     np.testing.assert_allclose(got.omega_r, exact.omega_r, rtol=1e-9)
     np.testing.assert_allclose(got.omega_i, 1.5, rtol=1e-6)  # alpha / 2
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_free_free_beam_gives_exactly_n_poles(n):
+    from febeam import Beam
+
+    b = Beam.rectangular(0.132, 20.32e-3, 2.03e-3, 68e9, 2700, n_elements=20, supports=("free", "free"))
+    s = b.system().with_rayleigh(2.0, 1e-7)
+    assert poles(s, n).n_modes == n == poles(s, n, method="state-space").n_modes

@@ -161,10 +161,13 @@ def _modal_zeta(system: LinearSystem, omega: np.ndarray) -> np.ndarray:
 
 def _proportional(system: LinearSystem, n: int | None, mode_method: str) -> PoleResult:
     res = modes(system, n, method=mode_method)
-    if n is not None and res.n_rigid and n + res.n_rigid <= system.n_dof:
-        # Rigid-body modes have no pole; ask for enough modes to return n elastic ones.
-        res = modes(system, n + res.n_rigid, method=mode_method)
-    keep = res.omega > 0
+    # Rigid-body modes have no pole: ask for more modes until n elastic ones are held
+    # (a first pass for n = 1 on a free-free beam sees only one of its two rigid modes).
+    while n is not None and res.n_modes - res.n_rigid < n and res.n_modes < system.n_dof:
+        res = modes(system, min(system.n_dof, n + res.n_rigid + (res.n_rigid == res.n_modes)), method=mode_method)
+    keep = np.flatnonzero(res.omega > 0)
+    if n is not None:
+        keep = keep[:n]
     w = res.omega[keep]
     zeta = _modal_zeta(system, w)
     under = zeta < 1

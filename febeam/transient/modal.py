@@ -279,7 +279,7 @@ def state_space_modes(system: LinearSystem) -> FirstOrderModes:
 
 @dataclass(frozen=True)
 class ExactModal(Integrator):
-    """Exact modal superposition (see the module docstring).
+    r"""Exact modal superposition (see the module docstring).
 
     Parameters
     ----------

@@ -127,11 +127,12 @@ class Trace:
             if v.shape != t.shape:
                 raise AnalysisError(f"{name} must have the shape of t {t.shape}, got {v.shape}")
             object.__setattr__(self, name, v)
-        gain = np.exp(float(self.omega_i) * (t - t[0]))
-        if self.z is None:
-            object.__setattr__(self, "z", gain * self.x)
-        if self.f is None:
-            object.__setattr__(self, "f", gain * self.F)
+        if self.z is None or self.f is None:  # only then is e^(omega_i t) needed (it overflows on long records)
+            gain = np.exp(float(self.omega_i) * (t - t[0]))
+            if self.z is None:
+                object.__setattr__(self, "z", gain * self.x)
+            if self.f is None:
+                object.__setattr__(self, "f", gain * self.F)
         if self.u is not None:
             u = np.asarray(self.u, dtype=float)
             if u.ndim != 2 or u.shape[0] != len(t):
