@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from . import _checks
 from .beam import Beam
 from .errors import AnalysisError
-from .modal.modes import modes
+from .modal.modes import elastic_frequencies
 
 MISMATCH_TOLERANCE = 0.05  # relative frequency mismatch above which a warning is raised
 
@@ -80,11 +80,7 @@ class CalibrationResult:
 
 
 def _elastic_frequency(beam: Beam, mode: int) -> float:
-    res = modes(beam.system(), mode + 3 if beam.n_elements > 4 else None)
-    el = res.omega[res.n_rigid :]
-    if mode > len(el):
-        raise AnalysisError(f"mode must be at most {len(el)} for this mesh, got {mode}")
-    return float(el[mode - 1])
+    return float(elastic_frequencies(beam.system(), [mode])[0])
 
 
 def check_mismatch(beam: Beam, omega_measured: float, mode: int = 1, tolerance: float = MISMATCH_TOLERANCE) -> float:

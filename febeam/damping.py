@@ -145,18 +145,13 @@ def rayleigh_for_modes(
         A new system with ``C = alpha M + beta K``.
     fit : RayleighFit
     """
-    from .modal.modes import modes as compute_modes
+    from .modal.modes import elastic_frequencies
 
-    idx = [_checks.count(f"modes[{j}]", m, 1, AnalysisError) for j, m in enumerate(modes)]
-    if len(idx) != len(zeta):
-        raise AnalysisError(f"modes and zeta must have the same length, got {len(idx)} and {len(zeta)}")
-    if not idx:
+    if len(modes) != len(zeta):
+        raise AnalysisError(f"modes and zeta must have the same length, got {len(modes)} and {len(zeta)}")
+    if not len(modes):
         raise AnalysisError("rayleigh_for_modes needs at least one target mode, got none")
-    res = compute_modes(system, min(system.n_dof, max(idx) + 4))
-    elastic = res.omega[res.n_rigid :]
-    if max(idx) > len(elastic):
-        raise AnalysisError(f"modes must be at most {len(elastic)}, got {max(idx)}")
-    w = elastic[np.array(idx) - 1]
+    w = elastic_frequencies(system, modes)
     fit = fit_rayleigh(w, zeta, rule=rule)
     return system.with_rayleigh(fit.alpha, fit.beta), fit
 

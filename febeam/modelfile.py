@@ -24,10 +24,10 @@ import numpy as np
 
 from .beam import SUPPORTS, Beam, PointMass
 from .calibration import MISMATCH_TOLERANCE, CalibrationResult, CalibrationWarning, calibrate_modulus
-from .damping import RayleighFit, fit_rayleigh, with_modal_damping
+from .damping import RayleighFit, rayleigh_for_modes, with_modal_damping
 from .errors import FebeamError, ModelError
 from .lumped import chain
-from .modal.modes import modes
+from .modal.modes import elastic_frequencies
 from .system import LinearSystem
 
 EXCITATIONS = ("force", "base")
@@ -516,16 +516,10 @@ def _apply_damping(t: _Table | None, system: LinearSystem, measured: Measured | 
         raise t.err("modes", f"must be distinct, got {mode_idx!r}")
     rule = t.string("rule", "stiffness", allowed=RAYLEIGH_RULES)
     t.finish()
-    res = modes(system, min(system.n_dof, max(mode_idx) + 4))
-    el = res.omega[res.n_rigid:]
-    if max(mode_idx) > len(el):
-        raise t.err("modes", f"must be at most {len(el)} for this model, got {max(mode_idx)}")
-    w = el[np.array(mode_idx) - 1]
     try:
-        fit = fit_rayleigh(w, zs, rule=rule)
+        return rayleigh_for_modes(system, mode_idx, zs, rule=rule)
     except FebeamError as exc:
         raise ModelError(f"{t.src}: [damping] {exc}") from None
-    return system.with_rayleigh(fit.alpha, fit.beta), fit
 
 
 def load_model(path: str | Path) -> Model:
@@ -590,9 +584,8 @@ def model_from_dict(data: dict, src: str = "<model>", path: Path | None = None) 
         beam = beam0
         cal_t = top.table("calibration")
         if measured is not None:
-            w_fe = modes(beam0.system(), min(beam0.system().n_dof, measured.mode + 3)).omega
-            el = w_fe[w_fe > 0]
-            mismatch = float(el[measured.mode - 1] / measured.omega_n_mean - 1)
+            w_fe = elastic_frequencies(beam0.system(), [measured.mode])[0]
+            mismatch = float(w_fe / measured.omega_n_mean - 1)
         if cal_t is not None:
             cal_t.string("parameter", "E", allowed=("E",))  # the only calibrated parameter so far
             target = cal_t.get("omega", "measured")

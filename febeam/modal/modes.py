@@ -234,3 +234,32 @@ def modes(system: LinearSystem, n: int | None = None, *, method: str = "auto", s
         system_name=system.name,
         dof_labels=system.dof_labels,
     )
+
+
+def elastic_frequencies(system: LinearSystem, mode_numbers) -> np.ndarray:
+    """Natural frequencies [rad/s] of the given elastic modes (1-based, rigid-body modes skipped).
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The system; its damping is ignored.
+    mode_numbers : sequence of int
+        Elastic mode numbers, each >= 1.
+
+    Returns
+    -------
+    ndarray, shape (len(mode_numbers),)
+
+    Raises
+    ------
+    AnalysisError
+        If a number is not an integer >= 1 or exceeds the elastic modes available.
+    """
+    idx = [_checks.count(f"modes[{j}]", m, 1, AnalysisError) for j, m in enumerate(mode_numbers)]
+    if not idx:
+        raise AnalysisError("mode_numbers must hold at least one mode number, got none")
+    res = modes(system, min(system.n_dof, max(idx) + 4))
+    elastic = res.omega[res.n_rigid :]
+    if max(idx) > len(elastic):
+        raise AnalysisError(f"modes must be at most {len(elastic)}, got {max(idx)}")
+    return elastic[np.array(idx) - 1]
