@@ -22,11 +22,16 @@ def test_chain_recovers_table3_and_qeff(tmp_path):
     assert q0["averaged"] == pytest.approx(1 / (2 * v["summary"].zeta_mean), rel=0.03)  # Q = 1/(2 zeta)
     assert v["qeff"]["star"]["noise_free"] > 2 * q0["noise_free"]  # the paper's point: omega_i* sharpens the peak
     assert "[measured]             # validation/workflow_impact.py" in v["model"].read_text()
-    # the shaker test is the one febeam.design planned: drive at omega_r*, and at omega_i* its noise-free Q_eff is
-    # the burst's finite-record law over the record used (independent closed form, omega_d T / 5.566)
+    # the shaker test is the one febeam.design planned: drive at omega_r*, the record processed up to the usable
+    # record T_u; at omega_i* its noise-free Q_eff is the burst's finite-record law over that record (independent
+    # closed form, omega_d T' / 5.566 with T' = T_u - t_b / 2)
     from febeam.frequency.theory import record_limit
 
     plan = v["plan"]
     assert plan.omega0 == pytest.approx(plan.omega_r_star, rel=1e-9)
-    T = min(plan.stop, 4.0) - plan.burst_duration / 2
-    assert v["qeff"]["star"]["noise_free"] == pytest.approx(float(record_limit(plan.omega_r_star, T)), rel=0.03)
+    star = v["qeff"]["star"]
+    assert plan.stop > 5.0 and star["record"] == pytest.approx(plan.stop, abs=1 / 2560)  # T_u, not a shorter cap
+    T = plan.stop - plan.burst_duration / 2
+    assert star["noise_free"] == pytest.approx(float(record_limit(plan.omega_r_star, T)), rel=0.03)
+    # as measured (the chain's noise and ADC, H1 over the bursts) it lies in the band the design predicted
+    assert plan.chosen.q_low <= star["averaged"] <= plan.chosen.q_high

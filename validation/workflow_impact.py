@@ -1,18 +1,26 @@
 """The paper's measurement chain in silico, through UFF58 files at every hand-over.
 
-    hammer tests of the aluminium beam (Table 3's three damping ratios as the "true" beams)
+    hammer tests of the aluminium beam (Table 3's three damping ratios as the "true" beams), recorded by the
+    model file's [measurement] instruments (vibrometer velocity, force sensor, anti-alias resampling to
+    2560 Hz, 24-bit ADC, pre-trigger, 10 s record: febeam.measurement)
       -> UFF58 time records (force, vibrometer), one file per test
       -> identify omega_n, zeta per test (LSCF + local fit), mean and spread
       -> write them into a copy of models/aluminium.toml ([measured] only)
       -> omega_i* = zeta omega_n from the updated model
-      -> the shaker test designed from the updated model (fb.design: drive, omega_i*, the usable record,
-         the Q_eff to expect as measured), simulated as measured (repeated bursts, vibrometer noise) at
-         omega_i = 0 and omega_i*
-      -> UFF58 time records -> Q_eff from the files (H1 averaged over the bursts)
+      -> the shaker test designed from the updated model (fb.design: drive, omega_i*, the usable record T_u,
+         the Q_eff to expect as measured), recorded by the same instruments (repeated bursts, one noise
+         realisation each) at omega_i = 0 and omega_i*
+      -> UFF58 time records -> the chain's processing preset (force gated after the burst, T^-1, the record cut
+         at the design's T_u) -> Q_eff from the files (H1 averaged over the bursts), checked against the
+         design's 5-95 % band.  The shaker test runs on the updated model itself, so omega_i is exactly its
+         omega_i*: the measured Q_eff lies near the top of that band, whose lower part is the design's omega_i
+         mis-set by the spread of zeta (a single burst can land just above it)
 
 Run: ``python validation/workflow_impact.py [--quick] [--out DIR]``.  The shaker test's drive
-(omega0 at omega_r*, N, F0), its omega_i* and its record (T_u) come from :func:`febeam.design` on the
-updated model; the drive point and the vibrometer's place are the file's ``[experiment]``.
+(omega0 at omega_r*, N, F0), its omega_i* and its processed record (T_u) come from :func:`febeam.design` on
+the updated model; the drive point, the vibrometer's place, the simulation step and length are the file's
+``[experiment]``, the instruments its ``[measurement]``; all noise is drawn by
+:func:`febeam.measurement.measure`.
 """
 
 from __future__ import annotations
@@ -31,6 +39,7 @@ from febeam.frequency import spectral
 from febeam.frequency.estimators import frf_estimate
 from febeam.identify import impact
 from febeam.io import uff
+from febeam.measurement import Processed, SelectBand, best_processing, measure, transfer_function
 from febeam.model.measured_table import write_measured
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -38,7 +47,9 @@ TABLE3_ZETA = (0.0034, 0.0038, 0.0035)  # the three impact tests of Table 3
 TABLE3_OMEGA_N = 581.2  # rad/s
 TIP_NODE = 41  # node numbers of a 40-element cantilever: 1 at the clamp, 41 at the tip
 SHAKER_NODE = 5  # x = 0.0132 m: node 5 of 41
-NOISE = 1e-3  # vibrometer noise, rms / peak response (60 dB)
+HAMMER_F0 = 20.0  # N: peak of the 1 ms hit, 45 % of the force sensor's range; the tip's peak velocity is ~5 m/s,
+# half the vibrometer's range
+BAND_POINTS = 4001  # frequencies of the DFT band round the target mode
 
 
 def _records(paths):
@@ -52,21 +63,28 @@ def _records(paths):
     return t, np.vstack(fs), np.vstack(xs)
 
 
+def _response_sensor(chain):
+    (sensor,) = (s for s in chain.sensors if s.quantity != "force")
+    return sensor
+
+
 def run(out: Path, quick: bool = False) -> dict:
     """Run the chain, writing its files under ``out``; return the numbers."""
     out.mkdir(parents=True, exist_ok=True)
     model_path = Path(shutil.copy(ROOT / "models" / "aluminium.toml", out / "aluminium.toml"))
-    truth = fb.load_model(model_path).system  # calibrated to 581.2 rad/s
+    base = fb.load_model(model_path)
+    truth, chain = base.system, base.measurement  # calibrated to 581.2 rad/s; the file's instruments
+    sensor = _response_sensor(chain)
     dt_h, n_hits = (2e-4, 2) if quick else (1e-4, 5)
-    # 1. hammer tests -> UFF58
+    # 1. hammer tests, recorded by the chain -> UFF58
     hammer_files = []
     for k, z in enumerate(TABLE3_ZETA):
-        ht = hammer_test(fb.with_modal_damping(truth, [z]), "tip", "tip", duration=4.0, dt=dt_h, n_hits=n_hits,
-                         snr_db=30.0, force_snr_db=40.0, seed=k)
+        ht = hammer_test(fb.with_modal_damping(truth, [z]), "tip", dt=dt_h, n_hits=n_hits, amplitude=HAMMER_F0,
+                         chain=chain, seed=k)
         funcs = []
         for j in range(n_hits):
             funcs += uff.series_functions(ht.t, ht.forces[j], {"tip": ht.responses[j]}, ref_node=TIP_NODE,
-                                          nodes={"tip": TIP_NODE})
+                                          nodes={"tip": TIP_NODE}, response_quantity=ht.quantity)
         hammer_files.append(uff.write_uff(out / f"hammer{k + 1}.uff", funcs))
     # 2. identify from the files
     ident = []
@@ -84,32 +102,37 @@ def run(out: Path, quick: bool = False) -> dict:
     # 4. design the shaker test from the updated model: drive, omega_i*, the usable record and the Q_eff to expect
     plan = fb.design(model, n_mc=20 if quick else 200, seed=0, progress=False).modes[0]
     ex = model.experiment
-    # the record: at most the design's T_u (beyond it e^(omega_i* t) lifts the vibrometer's noise floor above the
-    # response) and at most 4 s for this script's displacement noise (NOISE x the peak, larger than the
-    # [measurement] vibrometer's): e^(2.07 T) is 4e3 at 4 s but 2e5 at the 5.9 s T_u of the design's chain
+    # 5. the designed test, recorded by the chain: the file's simulation length and step (coarser with --quick)
     dt_s, n_bursts = (2e-4, 3) if quick else (ex.dt, 8)
-    dur = float(min(plan.stop, 4.0))
-    t = fb.time_grid(dur, dt_s)
+    t = fb.time_grid(ex.duration, dt_s)
+    # the chain's "best" processing with the design's gate (end of the burst) and usable record
+    steps = best_processing(gate=plan.burst_duration, stop=plan.stop)
     qeff = {}
     rng = np.random.default_rng(10)
     for label, wi in (("0", 0.0), ("star", plan.omega_i_star)):
         burst = fb.T(fb.ToneBurst(plan.amplitude, plan.omega0, plan.cycles), wi)
-        res = fb.simulate(model.system, fb.PointForce(burst, at=ex.position), t, outputs=[ex.output], progress="")
-        x = res.outputs[res.names[0]]
-        sigma = NOISE * np.abs(x).max()
+        res = fb.simulate(model.system, fb.PointForce(burst, at=ex.position), t, outputs=[sensor.output()],
+                          progress="")
+        history = {sensor.quantity: res.outputs[res.names[0]], "force": res.load}
         funcs = []
-        for j in range(n_bursts):
-            funcs += uff.series_functions(t, res.load, {"tip": x + sigma * rng.normal(size=t.size)},
-                                          ref_node=SHAKER_NODE, nodes={"tip": TIP_NODE})
+        for _ in range(n_bursts):
+            rec = measure(t, history, chain, rng)
+            funcs += uff.series_functions(rec.t, rec["force"], {"tip": rec[sensor.name]}, ref_node=SHAKER_NODE,
+                                          nodes={"tip": TIP_NODE}, response_quantity=sensor.quantity)
         path = uff.write_uff(out / f"shaker_omega_i_{label}.uff", funcs)
-        # 5. Q_eff from the file, as the paper did (its target signals z, f), and from one burst alone
+        # 6. Q_eff from the file: each burst processed, H1 averaged over them; one burst alone; and the
+        # simulated (noise-free) histories processed alike
         tt, f, xs = _records([path])
-        band = spectral.load_band(tt, f[0], wi)
-        omega = np.linspace(band.omega_low, band.omega_high, 4001)
-        q_avg = Q.qeff(frf_estimate(tt, f, xs, wi, omega)).q_eff
-        q_one = Q.qeff(frf_estimate(tt, f[0], xs[0], wi, omega)).q_eff
-        q_clean = Q.qeff(spectral.frf(t, res.load, x, wi, omega)).q_eff
-        qeff[label] = {"omega_i": wi, "averaged": q_avg, "one_burst": q_one, "noise_free": q_clean}
+        bursts = [steps(Processed(tt, x, fr, sensor.quantity, wi)) for fr, x in zip(f, xs)]
+        band = spectral.load_band(bursts[0].t, bursts[0].force, 0.0)  # of the target load (T^-1 applied)
+        select = SelectBand(band.omega_low, band.omega_high, BAND_POINTS)
+        omega = np.linspace(select.low, select.high, select.points)
+        avg = frf_estimate(bursts[0].t, [b.force for b in bursts], [b.response for b in bursts], 0.0, omega)
+        ideal = steps(Processed(t, history[sensor.quantity], history["force"], sensor.quantity, wi))
+        qeff[label] = {"omega_i": wi, "averaged": Q.qeff(avg).q_eff,
+                       "one_burst": Q.qeff(transfer_function(select(bursts[0]))).q_eff,
+                       "noise_free": Q.qeff(transfer_function(select(ideal))).q_eff,
+                       "record": float(bursts[0].t[-1])}
     return {"identified": ident, "summary": s, "omega_i_star": wi_star, "qeff": qeff, "model": model_path, "plan": plan,
             "files": hammer_files}
 
@@ -131,8 +154,13 @@ def report(v: dict) -> str:
                  f"{q_med:.5g} [{d.chosen.q_low:.5g}, {d.chosen.q_high:.5g}] | |" if q_med is not None else
                  "| design: Q_eff at omega_i* as measured | no estimate | |")
     for label, q in v["qeff"].items():
-        lines.append(f"| Q_eff at omega_i = {q['omega_i']:.4g} rad/s: burst-averaged H1 / one burst / noise-free "
-                     f"| {q['averaged']:.5g} / {q['one_burst']:.5g} / {q['noise_free']:.5g} | |")
+        lines.append(f"| Q_eff at omega_i = {q['omega_i']:.4g} rad/s over {q['record']:.4g} s: burst-averaged H1 / "
+                     f"one burst / noise-free | {q['averaged']:.5g} / {q['one_burst']:.5g} / {q['noise_free']:.5g} | |")
+    if q_med is not None:
+        q = v["qeff"]["star"]["averaged"]
+        inside = d.chosen.q_low <= q <= d.chosen.q_high
+        lines.append(f"| measured Q_eff at omega_i* inside the design's 5-95 % band | "
+                     f"{'yes' if inside else 'NO'} ({q:.5g} in [{d.chosen.q_low:.5g}, {d.chosen.q_high:.5g}]) | |")
     return "\n".join(lines)
 
 
