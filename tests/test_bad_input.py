@@ -342,3 +342,141 @@ def test_public_api(name, call, words):
 
 def test_the_catalogue_holds_at_least_150_cases():
     assert len(MODEL_CASES) + len(FLAG_CASES) + len(API_CASES) >= 150
+
+
+# ---------------------------------------------------------------- qeff of several records / UFF, and identify
+@pytest.fixture(scope="module")
+def test_records(tmp_path_factory):
+    """Records of repeated tests, good and bad: febeam records (.npz) and UFF58 files."""
+    pytest.importorskip("pyuff")
+    from febeam.io import uff
+
+    d = tmp_path_factory.mktemp("records")
+    t = np.arange(2000) * 1e-3
+    f = np.where(t < 0.2, np.sin(2 * np.pi * 50 * t), 0.0)
+    x = 1e-3 * np.convolve(f, np.exp(-5 * t) * np.sin(2 * np.pi * 50 * t))[: t.size]
+
+    def rec(name, tt=t, ff=f, xx=x, unit="m", **kw):
+        n = tt.size
+        channels = kw.pop("channels", {"load": ff[:n], "response": xx[:n]})
+        units = {"load": "N", "response": unit} if "response" in channels else {}
+        write_record(d / name, Record(t=tt, channels=channels, units=units, **{"omega_i": 0.0, **kw}))
+
+    rec("a.npz")
+    rec("b.npz", xx=1.01 * x)
+    rec("velocity.npz", unit="m/s")
+    rec("dt2.npz", tt=2 * t)
+    rec("short.npz", tt=t[:1500])
+    rec("two.npz", channels={"load": f, "tip": x, "root": x})
+    rec("wi1.npz", omega_i=1.0)
+    rec("cf.npz", channels={"load": np.sin(2 * np.pi * 50 * t), "response": x}, signal="cf")
+    uff.write_uff(d / "a.uff", [*uff.series_functions(t, f, {"r": x}), *uff.series_functions(t, f, {"r": 1.01 * x})])
+    uff.write_uff(d / "velocity.uff", uff.series_functions(t, f, {"r": x}, response_quantity="velocity"))
+    uff.write_uff(d / "dt2.uff", uff.series_functions(2 * t, f, {"r": x}))
+    uff.write_uff(d / "force_only.uff", [uff.UffFunction("time", t, f, "force", name="load")])
+    uff.write_uff(d / "frf.uff", [uff.UffFunction("frf", np.linspace(1, 100, 50), np.ones(50) + 0j, "displacement",
+                                                  name="H")], round_abscissa=True)
+    (d / "empty.uff").write_text("")
+    (d / "random.uff").write_bytes(bytes(range(256)) * 4)
+    (d / "truncated.uff").write_bytes((d / "a.uff").read_bytes()[:2000])
+    (d / "text.uff").write_text("not a universal file\n")
+    (d / "x.txt").write_text("t,load\n")
+    (d / "empty.csv").write_text("")
+    (d / "folder").mkdir()
+    return d
+
+
+# (id, argv with {d} for the records' folder, words: the file or argument, the value, what is allowed)
+RECORD_CASES = [
+    # qeff of several files: missing, empty, damaged, wrong kind
+    ("qeffs-missing", ["qeff", "{d}/a.npz", "{d}/nope.npz"], ["nope.npz"]),
+    ("qeffs-folder", ["qeff", "{d}/a.npz", "{d}/folder"], ["folder", ".npz or .csv"]),
+    ("qeffs-suffix", ["qeff", "{d}/a.npz", "{d}/x.txt"], ["x.txt", "'.txt'", ".npz or .csv"]),
+    ("qeffs-empty-csv", ["qeff", "{d}/a.npz", "{d}/empty.csv"], ["empty.csv"]),
+    ("qeff-uff-missing", ["qeff", "{d}/nope.uff", "--omega-i", "0"], ["nope.uff"]),
+    ("qeff-uff-empty", ["qeff", "{d}/empty.uff", "--omega-i", "0"], ["empty.uff", "dataset 58"]),
+    ("qeff-uff-random", ["qeff", "{d}/random.uff", "--omega-i", "0"], ["random.uff", "dataset 58"]),
+    ("qeff-uff-truncated", ["qeff", "{d}/truncated.uff", "--omega-i", "0"], ["truncated.uff"]),
+    ("qeff-uff-text", ["qeff", "{d}/text.uff", "--omega-i", "0"], ["text.uff"]),
+    ("qeff-uff-frf-only", ["qeff", "{d}/frf.uff", "--omega-i", "0"], ["frf.uff", "pairs of force and response"]),
+    ("qeff-uff-force-only", ["qeff", "{d}/force_only.uff", "--omega-i", "0"], ["force_only.uff", "1 force",
+                                                                                 "0 response"]),
+    ("qeffs-continuous", ["qeff", "{d}/a.npz", "{d}/cf.npz"], ["cf.npz", "signal = cf"]),
+    # incompatible records
+    ("qeffs-dt", ["qeff", "{d}/a.npz", "{d}/dt2.npz"], ["dt2.npz", "0.002", "0.001", "one time grid"]),
+    ("qeffs-length", ["qeff", "{d}/a.npz", "{d}/short.npz"], ["short.npz", "1500", "2000", "one time grid"]),
+    ("qeffs-units", ["qeff", "{d}/a.npz", "{d}/velocity.npz"], ["velocity.npz", "'m/s'", "'m'", "one unit"]),
+    ("qeff-uffs-units", ["qeff", "{d}/a.uff", "{d}/velocity.uff", "--omega-i", "0"], ["velocity.uff", "'m/s'",
+                                                                                        "one unit"]),
+    ("qeff-uffs-dt", ["qeff", "{d}/a.uff", "{d}/dt2.uff", "--omega-i", "0"], ["dt2.uff", "0.002", "one time grid"]),
+    ("qeffs-omega-i-differ", ["qeff", "{d}/a.npz", "{d}/wi1.npz"], ["--omega-i", "0.0, 1.0"]),
+    ("qeff-uff-no-omega-i", ["qeff", "{d}/a.uff"], ["--omega-i", "UFF"]),
+    # column names
+    ("qeffs-response-missing", ["qeff", "{d}/a.npz", "{d}/b.npz", "--response", "tip"], ["a.npz", "'tip'",
+                                                                                        "load, response"]),
+    ("qeffs-load-missing", ["qeff", "{d}/a.npz", "{d}/b.npz", "--load", "force"], ["a.npz", "'force'", "load, response"]),
+    ("qeffs-response-ambiguous", ["qeff", "{d}/a.npz", "{d}/two.npz"], ["two.npz", "--response", "tip, root"]),
+    ("qeff-uff-response", ["qeff", "{d}/a.uff", "--omega-i", "0", "--response", "r"], ["--response", "'r'", "a.uff",
+                                                                                     ".csv/.npz"]),
+    # numeric options, several records
+    ("qeffs-points-few", ["qeff", "{d}/a.npz", "{d}/b.npz", "--points", "5"], ["--points", "5", ">= 11"]),
+    ("qeffs-points-huge", ["qeff", "{d}/a.npz", "{d}/b.npz", "--points", "100000000"], ["--points", "100000000",
+                                                                                        "memory"]),
+    ("qeff-uff-points-few", ["qeff", "{d}/a.uff", "--omega-i", "0", "--points", "5"], ["--points", ">= 11"]),
+    ("qeffs-omega-i-nan", ["qeff", "{d}/a.npz", "{d}/b.npz", "--omega-i", "nan"], ["--omega-i", "'nan'", "finite"]),
+    ("qeffs-omega-i-inf", ["qeff", "{d}/a.npz", "{d}/b.npz", "--omega-i", "inf"], ["--omega-i", "'inf'", "finite"]),
+    ("qeff-omega-i-nan", ["qeff", "{d}/a.npz", "--omega-i", "nan"], ["--omega-i", "'nan'", "finite"]),
+    ("qeffs-omega-i-absent", ["qeff", "{d}/a.npz", "{d}/b.npz", "--omega-i", "1e5"], ["a.npz", "100000", "omega_i = 0"]),
+    ("qeffs-mode-omega-negative", ["qeff", "{d}/a.npz", "{d}/b.npz", "--mode-omega", "-5"], ["--mode-omega", "'-5'",
+                                                                                             "> 0"]),
+    ("qeffs-mode-omega-nan", ["qeff", "{d}/a.npz", "{d}/b.npz", "--mode-omega", "nan"], ["--mode-omega", "finite"]),
+    ("qeffs-band-pass-above-nyquist", ["qeff", "{d}/a.npz", "{d}/b.npz", "--band-pass", "1e6:2e6"],
+     ["--band-pass", "1e+06:2e+06", "3141.59"]),
+    ("qeffs-omega-above-nyquist", ["qeff", "{d}/a.npz", "{d}/b.npz", "--omega", "1e6:2e6"],
+     ["--omega", "1e+06:2e+06", "0..pi/dt", "3141.59"]),
+    ("qeff-omega-above-nyquist", ["qeff", "{d}/a.npz", "--omega", "1:2e6"], ["a.npz", "--omega", "3141.59"]),
+    ("qeffs-window", ["qeff", "{d}/a.npz", "{d}/b.npz", "--window", "hann"], ["window", "'hann'"]),
+    # identify: files
+    ("identify-uff-empty", ["identify", "{d}/empty.uff"], ["empty.uff", "dataset 58"]),
+    ("identify-uff-random", ["identify", "{d}/random.uff"], ["random.uff"]),
+    ("identify-uff-truncated", ["identify", "{d}/truncated.uff"], ["truncated.uff"]),
+    ("identify-uff-force-only", ["identify", "{d}/force_only.uff"], ["force_only.uff", "1 force", "0 response"]),
+    ("identify-suffix", ["identify", "{d}/x.txt"], ["x.txt", ".npz or .csv"]),
+    ("identify-folder", ["identify", "{d}/folder"], ["folder"]),
+    ("identify-empty-csv", ["identify", "{d}/empty.csv"], ["empty.csv"]),
+    ("identify-second-missing", ["identify", "{d}/a.npz", "{d}/nope.npz"], ["nope.npz"]),
+    # identify: columns (the same picker as qeff: target_* and load excluded)
+    ("identify-response-ambiguous", ["identify", "{d}/two.npz"], ["two.npz", "--response", "tip, root"]),
+    ("identify-response-missing", ["identify", "{d}/a.npz", "--response", "tip"], ["a.npz", "'tip'", "load, response"]),
+    ("identify-uff-response", ["identify", "{d}/a.uff", "--response", "r"], ["--response", "a.uff", ".csv/.npz"]),
+    # identify: numeric options
+    ("identify-max-order-3", ["identify", "{d}/a.npz", "--max-order", "3"], ["--max-order", "'3'", ">= 4"]),
+    ("identify-max-order-text", ["identify", "{d}/a.npz", "--max-order", "two"], ["--max-order", "'two'", ">= 4"]),
+    ("identify-max-order-huge", ["identify", "{d}/a.npz", "--max-order", "1000000000"],
+     ["a.npz", "--max-order 1000000000", "frequency lines", "1000"]),
+    ("identify-modes-zero", ["identify", "{d}/a.npz", "--modes", "0"], ["--modes", "'0'", ">= 1"]),
+    ("identify-function-zero", ["identify", "{d}/frf.uff", "--function", "0"], ["--function", "'0'", ">= 1"]),
+    ("identify-function-beyond", ["identify", "{d}/frf.uff", "--function", "3"], ["--function 3", "frf.uff", "1..1"]),
+    ("identify-band-empty", ["identify", "{d}/a.npz", "--band", "0:1"], ["a.npz", "--band", "0..1", "at least 8"]),
+    ("identify-band-text", ["identify", "{d}/a.npz", "--band", "a:b"], ["--band", "'a:b'", "low:high"]),
+    ("identify-band-nan", ["identify", "{d}/a.npz", "--band", "nan:5"], ["--band", "'nan:5'", "low < high"]),
+    ("identify-estimator", ["identify", "{d}/a.npz", "--estimator", "H3"], ["--estimator", "'H3'", "H1"]),
+    ("identify-plot-suffix", ["identify", "{d}/a.npz", "--plot", "{d}/stab.txt"], ["--plot", "stab.txt", ".png"]),
+    ("identify-write-model-missing", ["identify", "{d}/a.npz", "--write-model", "{d}/nope.toml"], ["nope.toml"]),
+    ("identify-write-model-not-toml", ["identify", "{d}/a.npz", "--write-model", "{d}/x.txt"], ["x.txt",
+                                                                                              "not valid TOML"]),
+]
+
+
+@pytest.mark.parametrize("name,argv,words", RECORD_CASES, ids=[c[0] for c in RECORD_CASES])
+def test_records_of_several_tests(test_records, capsys, name, argv, words):
+    d = str(test_records)
+    _check([a.replace("{d}", d) for a in argv], capsys, [w.replace("{d}", d) for w in words])
+
+
+def test_several_good_records_are_accepted(test_records, capsys):
+    """The averaged path takes what it should: two records, a record and a UFF file of the same unit and grid."""
+    d = test_records
+    assert main(["qeff", str(d / "a.npz"), str(d / "b.npz"), "--json"]) == 0
+    assert main(["qeff", str(d / "a.npz"), str(d / "a.uff"), "--json"]) == 0
+    capsys.readouterr()

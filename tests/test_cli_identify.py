@@ -97,3 +97,17 @@ def test_qeff_of_several_records(tmp_path, capsys):
     assert "give --omega-i" in capsys.readouterr().err
     assert main(["qeff", str(tmp_path / "b.uff"), "--omega-i", "0", "--estimator", "H2"]) == 0
     assert "2 records" in capsys.readouterr().out
+
+
+def test_identify_picks_the_response_as_qeff_does(tmp_path, capsys):
+    """One picker for both commands: the target signal target_<name> is not a second response."""
+    from febeam.io.records import Record, write_record
+
+    system = fb.load_model("models/aluminium.toml").system
+    ht = hammer_test(system, "tip", duration=2.0, dt=2e-4, snr_db=40.0)
+    x = ht.responses[0]
+    path = write_record(tmp_path / "hit.npz", Record(t=ht.t, channels={"load": ht.forces[0], "tip": x,
+                                                                     "target_tip": x}, omega_i=0.0))
+    assert main(["identify", str(path), "--band", "300:900", "--json"]) == 0
+    (mode,) = json.loads(capsys.readouterr().out)["tests"][0]
+    assert mode["omega_n"] == pytest.approx(581.2, rel=1e-3)

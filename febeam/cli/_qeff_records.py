@@ -10,7 +10,6 @@ single-record ratio Z / F.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import numpy as np
 
@@ -19,52 +18,29 @@ from ..frequency import qeff as _qeff
 from ..frequency import spectral
 from ..frequency.estimators import frf_estimate
 from ._common import print_json
-from ..io.records import read_record
-from .qeff import checked_load, excited_band, response_channel, result_line
-
-UFF_SUFFIXES = (".uff", ".unv")
-
-
-def _records(path: str, args: argparse.Namespace) -> tuple[np.ndarray, np.ndarray, np.ndarray, float | None]:
-    if Path(path).suffix.lower() in UFF_SUFFIXES:
-        from ..io import uff
-
-        t, loads, responses = uff.time_pairs(uff.read_uff(path))
-        return t, loads, responses, None
-    rec = read_record(path, omega_i=args.omega_i)
-    cols = rec.channels
-    response = response_channel(rec, path, args.load, args.response)
-    if rec.signal == "cf":
-        raise AnalysisError(f"{path} records a continuous drive (signal = cf): it has no FRF away from omega0")
-    omega_i = rec.omega_i
-    return rec.t, cols[args.load][None, :], cols[response][None, :], omega_i
+from ._time_records import read_time_records, stack
+from .qeff import band_pass_arg, check_points, check_window, checked_load, excited_band, result_line
 
 
 def run_records(args: argparse.Namespace) -> int:
     """Q_eff of the averaged FRF of every record in ``args.file``; return the exit code."""
-    t = None
-    loads, responses, stated = [], [], set()
-    for path in args.file:
-        tp, f, x, w_i = _records(path, args)
-        if t is None:
-            t = tp
-        elif tp.shape != t.shape or not np.allclose(tp, t, rtol=0, atol=1e-6 * (t[1] - t[0])):
-            raise AnalysisError(f"{path}: its time grid differs from that of {args.file[0]}; records must share one")
-        loads.append(f)
-        responses.append(x)
-        if w_i is not None:
-            stated.add(w_i)
+    recs = [read_time_records(path, load=args.load, response=args.response, omega_i=args.omega_i)
+            for path in args.file]
+    for r in recs:
+        if r.signal == "cf":
+            raise AnalysisError(f"{r.path} records a continuous drive (signal = cf): it has no FRF away from omega0")
+    t, loads, responses = stack(recs)
+    stated = {r.omega_i for r in recs if r.omega_i is not None}
     omega_i = args.omega_i
     if omega_i is None:
         if len(stated) != 1:
             raise AnalysisError("give --omega-i: the records state " + (
                 f"different omega_i {sorted(stated)}" if stated else "no omega_i (UFF files carry none)"))
         omega_i = stated.pop()
-    if args.points < 11:
-        raise AnalysisError(f"--points must be >= 11, got {args.points}")
-    loads, responses = np.vstack(loads), np.vstack(responses)
+    check_points(args.points, t.size)
+    check_window(args.omega, t)
     if args.band_pass is not None:  # each record on x and F, before the transform
-        passed = [_qeff.band_passed(t, f, x, args.band_pass, omega_i) for f, x in zip(loads, responses)]
+        passed = [band_pass_arg(t, f, x, args.band_pass, omega_i) for f, x in zip(loads, responses)]
         t, loads, responses = passed[0][0], np.vstack([p[1] for p in passed]), np.vstack([p[2] for p in passed])
     excited = excited_band(t, loads[0], loads[0], omega_i, args.file[0])
     spectral._frf_window(args.window, t.size)

@@ -23,10 +23,23 @@ from ..errors import AnalysisError
 from ..frequency.estimators import frf_estimate
 from ..identify import impact
 from ._common import add_json_arg, format_table, positive_int, print_json
+from ._time_records import is_uff, read_time_records, uff_time_records
 from .qeff import _window_arg
 
 HELP = "identify omega_n and zeta of the modes of impact tests (UFF58 FRFs or time records, or CSV/npz)"
-UFF_SUFFIXES = (".uff", ".unv")
+PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+MIN_ORDER = 4  # the lowest highest LSCF order: orders 2 and 4, one stability comparison
+
+
+def _order_arg(text: str) -> int:
+    """argparse type of --max-order: an integer >= MIN_ORDER."""
+    try:
+        v = int(text)
+    except ValueError:
+        v = 0
+    if v < MIN_ORDER:
+        raise argparse.ArgumentTypeError(f"must be an integer >= {MIN_ORDER} (LSCF orders 2, 4, ...), got {text!r}")
+    return v
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -35,12 +48,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         "response time records of repeated hits) or .csv/.npz (t, load, response)")
     parser.add_argument("--band", type=_window_arg, metavar="LOW:HIGH", help="frequency band to fit [rad/s] "
                         "(default: all positive frequencies; a band round the modes of interest fits best)")
-    parser.add_argument("--max-order", type=positive_int, default=40, help="highest LSCF model order (default 40)")
+    parser.add_argument("--max-order", type=_order_arg, default=40, help="highest LSCF model order (default 40)")
     parser.add_argument("--modes", type=positive_int, help="keep this many modes, the largest peaks (default all "
                         "stable poles)")
     parser.add_argument("--estimator", choices=("H1", "H2"), default="H1",
                         help="FRF estimator for time records (default H1: noise on the response)")
-    parser.add_argument("--response", help="response column of a .csv/.npz (default: the only one)")
+    parser.add_argument("--response", help="response column of a .csv/.npz (default: the only one besides t, load "
+                        "and target_* columns)")
     parser.add_argument("--function", type=positive_int, default=1,
                         help="which FRF of a UFF file holding several (1-based, default 1)")
     parser.add_argument("--stabilisation", action="store_true", help="print the stabilisation diagram of each test")
@@ -77,34 +91,21 @@ def read_test(path: str | os.PathLike, *, estimator: str = "H1", function: int =
         One line saying what was read.
     """
     path = Path(path)
-    if path.suffix.lower() in UFF_SUFFIXES:
+    if is_uff(path):
         from ..io import uff
 
         funcs = uff.read_uff(path)
         frfs = [f for f in funcs if f.kind == "frf"]
         if frfs:
             if function > len(frfs):
-                raise AnalysisError(f"--function {function}: {path} holds {len(frfs)} FRF(s)")
+                raise AnalysisError(f"--function {function}: {path} holds {len(frfs)} FRF(s), so 1..{len(frfs)}")
             f = frfs[function - 1]
             conv = f" ({f.conversion})" if f.conversion else ""
             return f.abscissa, f.values, f"FRF {f.name!r} [{f.unit}], node {f.node} / ref {f.ref_node}{conv}"
-        t, forces, responses = uff.time_pairs(funcs)
+        recs = uff_time_records(path, funcs, response)
     else:
-        from ..io.records import read_record
-
-        rec = read_record(path)
-        cols = {"t": rec.t, **rec.channels}
-        for key in ("t", "load"):
-            if key not in cols:
-                raise AnalysisError(f"{path} has no column {key!r}; columns are {', '.join(cols)}")
-        others = [k for k in cols if k not in ("t", "load")]
-        if response is None:
-            if len(others) != 1:
-                raise AnalysisError(f"{path}: choose the response with --response (one of {', '.join(others)})")
-            response = others[0]
-        if response not in cols:
-            raise AnalysisError(f"{path} has no column {response!r}; columns are {', '.join(cols)}")
-        t, forces, responses = cols["t"], cols["load"], cols[response]
+        recs = read_time_records(path, response=response)
+    t, forces, responses = recs.t, recs.loads, recs.responses
     est = frf_estimate(t, forces, responses, estimator=estimator)
     return (est.omega, est.H, f"{estimator} of {est.n_records} hit(s), {t.size} samples, "
             f"dt = {t[1] - t[0]:g} s")
@@ -118,13 +119,19 @@ def run(args: argparse.Namespace) -> int:
     """Identify the modes of each test file; optionally write the model's [measured]; return the exit code."""
     if args.mode is not None and not args.write_model:
         raise AnalysisError("--mode applies to --write-model only")
+    if args.plot and Path(args.plot).suffix.lower() not in PLOT_SUFFIXES:
+        raise AnalysisError(f"--plot {args.plot}: the figure file must end in {', '.join(PLOT_SUFFIXES)}")
     results, notes = [], []
     for path in args.files:
         omega, H, what = read_test(path, estimator=args.estimator, function=args.function, response=args.response)
         try:
             res = impact.identify(omega, H, band=args.band, max_order=args.max_order, n_modes=args.modes)
-        except AnalysisError as exc:
-            raise AnalysisError(f"{path}: {exc}") from None
+        except AnalysisError as exc:  # the API's max_order and band are --max-order and --band here
+            text = str(exc)
+            for name in ("max_order ", "band "):
+                if text.startswith(name):
+                    text = "--" + text.replace("_", "-", 1)
+            raise AnalysisError(f"{path}: {text}") from None
         results.append(res)
         notes.append(what)
     if args.plot:

@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import warnings
-from pathlib import Path
 
 import numpy as np
 
@@ -31,6 +30,7 @@ from ..frequency import spectral
 from ..errors import AnalysisError
 from ..io.records import TARGET_PREFIX, read_record
 from ._common import add_json_arg, print_json
+from ._time_records import is_uff, response_channel
 
 #: Memory of the chirp-z transforms per frequency point (complex FFT buffers of two signals) [bytes].
 CZT_BYTES_PER_POINT = 128
@@ -49,12 +49,57 @@ def _window_arg(text: str) -> tuple[float, float]:
     return lo, hi
 
 
+def _finite_arg(text: str) -> float:
+    """argparse type: a finite number."""
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not np.isfinite(v):
+        raise argparse.ArgumentTypeError(f"must be a finite number [rad/s], got {text!r}")
+    return v
+
+
+def _positive_arg(text: str) -> float:
+    """argparse type: a finite number > 0."""
+    v = _finite_arg(text)
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"must be a number > 0 [rad/s], got {text!r}")
+    return v
+
+
+def check_points(points: int, n_samples: int) -> None:
+    """Refuse a ``--points`` below 11 or one whose chirp-z transforms of ``n_samples`` samples do not fit in memory."""
+    if points < 11:
+        raise AnalysisError(f"--points must be >= 11, got {points}")
+    budget.require_memory("--points", points, CZT_BYTES_PER_POINT * (points + n_samples),
+                          "the chirp-z transforms of the load and the response")
+
+
+def check_window(omega, t) -> None:
+    """Refuse an ``--omega`` window beyond the record's Nyquist frequency pi/dt."""
+    if omega is None:
+        return
+    nyquist = np.pi / float(t[1] - t[0])
+    if omega[1] > nyquist or omega[0] < 0:
+        raise AnalysisError(f"--omega {omega[0]:g}:{omega[1]:g} must lie within 0..pi/dt = {nyquist:.6g} rad/s "
+                            "(the record's Nyquist frequency)")
+
+
+def band_pass_arg(t, load, resp, band, omega_i):
+    """:func:`febeam.frequency.qeff.band_passed` with its errors naming ``--band-pass``."""
+    try:
+        return _qeff.band_passed(t, load, resp, band, omega_i)
+    except AnalysisError as exc:
+        raise AnalysisError(f"--band-pass {band[0]:g}:{band[1]:g}: {exc}") from None
+
+
 def add_args(parser: argparse.ArgumentParser) -> None:
     """Declare the options of this subcommand on ``parser``."""
     parser.add_argument("file", metavar="FILE", nargs="+", help="time series, .csv or .npz (keys t, load, responses) "
                         "or UFF58 .uff/.unv; several records (files, or hits in a UFF file) are averaged (H1/H2)")
     parser.add_argument("--estimator", choices=("H1", "H2"), default="H1", help="FRF estimator of several records")
-    parser.add_argument("--omega-i", type=float, help="decay exponent [rad/s]: picks the file's record at this "
+    parser.add_argument("--omega-i", type=_finite_arg, help="decay exponent [rad/s]: picks the file's record at this "
                         "omega_i (within 0.1 %%; a run's file holds several); needed when the file records none")
     parser.add_argument("--response", help="response column (default: the only one besides t and load); a velocity "
                         "gives the same Q_eff as displacement and is preferred: velocity integrated to displacement "
@@ -67,7 +112,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
                         help="zero-phase band-pass [rad/s] of the recorded load and response before the transform, "
                         "the record's end cut where the filter rings: isolates the target mode when a lower one "
                         "grows in z (omega_i above its omega_i*)")
-    parser.add_argument("--mode-omega", type=float, metavar="OMEGA",
+    parser.add_argument("--mode-omega", type=_positive_arg, metavar="OMEGA",
                         help="frequency of the mode to measure [rad/s]: the resonance nearest it (within 10%%) "
                         "instead of the dominant one")
     parser.add_argument("--points", type=int, default=4001, help="frequencies in the window (default 4001)")
@@ -79,7 +124,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Estimate Q_eff from the time series in ``args.file``; return the exit code."""
-    if len(args.file) > 1 or Path(args.file[0]).suffix.lower() in (".uff", ".unv"):
+    if len(args.file) > 1 or is_uff(args.file[0]):
         from ._qeff_records import run_records
 
         return run_records(args)
@@ -93,48 +138,14 @@ def run(args: argparse.Namespace) -> int:
         raise AnalysisError(f"{args.file}: {exc}") from None
 
 
-def response_channel(rec, path, load: str, response: str | None) -> str:
-    """The response channel of ``rec`` to read against its ``load`` channel (checked to exist).
-
-    Parameters
-    ----------
-    rec : Record
-        The record read from ``path``.
-    path : str or Path
-        Its file, named in the errors.
-    load : str
-        Load channel (``--load``).
-    response : str or None
-        Response channel (``--response``); None: the record's only channel besides the load and the target
-        signals.
-
-    Returns
-    -------
-    str
-    """
-    cols = rec.channels
-    if load not in cols:
-        raise AnalysisError(f"{path} has no column {load!r}; columns are {', '.join(cols)}")
-    if response is None:
-        others = [k for k in cols if k != load and not k.startswith(TARGET_PREFIX)]
-        if len(others) != 1:
-            raise AnalysisError(f"{path}: choose the response with --response (one of {', '.join(others)})")
-        response = others[0]
-    if response not in cols:
-        raise AnalysisError(f"{path} has no column {response!r}; columns are {', '.join(cols)}")
-    return response
-
-
 def _run_record(args: argparse.Namespace, rec) -> int:
     cols = rec.channels
     args.response = response_channel(rec, args.file, args.load, args.response)
     omega_i = rec.omega_i if rec.omega_i is not None else args.omega_i
     if omega_i is None:
         raise AnalysisError(f"{args.file} records no omega_i: give --omega-i")
-    if args.points < 11:
-        raise AnalysisError(f"--points must be >= 11, got {args.points}")
-    budget.require_memory("--points", args.points, CZT_BYTES_PER_POINT * (args.points + rec.t.size),
-                          "the chirp-z transforms of the load and the response")
+    check_points(args.points, rec.t.size)
+    check_window(args.omega, rec.t)
     if rec.signal == "cf":
         raise AnalysisError(
             f"{args.file} records a continuous drive (signal = cf) at the single frequency omega0 = "
@@ -148,7 +159,7 @@ def _run_record(args: argparse.Namespace, rec) -> int:
     targets = (TARGET_PREFIX + args.load, TARGET_PREFIX + args.response)
     transform = omega_i
     if args.band_pass is not None:  # on x and F, where the lower modes decay; then the transform
-        t, load, resp = _qeff.band_passed(t, load, resp, args.band_pass, omega_i)
+        t, load, resp = band_pass_arg(t, load, resp, args.band_pass, omega_i)
         recorded = load
     elif all(k in cols for k in targets):
         load, resp, transform = cols[targets[0]], cols[targets[1]], 0.0

@@ -211,7 +211,7 @@ def _lscf_from_sums(r: np.ndarray, s: np.ndarray, t: np.ndarray, order: int, dt:
     M = T - S.T @ np.linalg.pinv(R) @ S
     alpha = np.append(np.linalg.solve(M[:order, :order], -M[:order, order]), 1.0)
     z = np.roots(alpha[::-1])
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):  # a root at 0 or inf: not a physical pole (_physical)
         return np.log(z) / dt
 
 
