@@ -372,3 +372,20 @@ def test_a_measured_record_is_a_febeam_record_that_qeff_reads(tmp_path, capsys):
     assert main(["qeff", str(path), "--response", "velocity", "--json"]) == 0
     q = __import__("json").loads(capsys.readouterr().out)["q_eff"]
     assert q == pytest.approx(1 / (2 * 0.02), rel=0.02)
+
+
+def test_noise_free_and_with_force_chains():
+    """noise_free keeps band limits and acquisition, drops noise and range; with_force adds an ideal force
+    sensor only when there is none; measure() through them records the histories unchanged."""
+    vib = Sensor("velocity", noise=WhiteNoise(rms=1e-3), band_hz=500.0, full_scale=1.0)
+    chain = MeasurementChain((vib,), Acquisition(bits=16))
+    clean = chain.noise_free().with_force()
+    assert [s.name for s in clean.sensors] == ["velocity", "force"]
+    assert clean.sensors[0].noise.is_zero and clean.sensors[0].full_scale is None and clean.sensors[0].band_hz == 500.0
+    assert clean.acquisition == chain.acquisition
+    both = MeasurementChain((vib, Sensor("force", "drive", noise=WhiteNoise(rms=1.0))))
+    assert both.with_force() is both
+    t = np.arange(1000) * 1e-4
+    f = np.sin(2 * np.pi * 30 * t)
+    rec = measure(t, {"velocity": f, "force": 2 * f}, MeasurementChain((Sensor("velocity"),)).noise_free().with_force(), 0)
+    assert np.array_equal(rec["force"], 2 * f) and np.array_equal(rec["velocity"], f)

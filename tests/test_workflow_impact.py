@@ -33,5 +33,9 @@ def test_chain_recovers_table3_and_qeff(tmp_path):
     assert plan.stop > 5.0 and star["record"] == pytest.approx(plan.stop, abs=1 / 2560)  # T_u, not a shorter cap
     T = plan.stop - plan.burst_duration / 2
     assert star["noise_free"] == pytest.approx(float(record_limit(plan.omega_r_star, T)), rel=0.03)
-    # as measured (the chain's noise and ADC, H1 over the bursts) it lies in the band the design predicted
-    assert plan.chosen.q_low <= star["averaged"] <= plan.chosen.q_high
+    # as measured (the chain's noise and ADC, H1 over the bursts) it lies in the band the design predicted, on the
+    # model and on the three beams the hammer tested, whose zeta mis-sets the planned omega_i* as in the lab
+    for q in [star, *v["beams"]]:
+        assert plan.chosen.q_low <= q["averaged"] <= plan.chosen.q_high
+    # the mis-set costs Q_eff: each beam's noise-free value lies below the exactly set model's
+    assert all(q["noise_free"] < star["noise_free"] for q in v["beams"])

@@ -12,9 +12,10 @@
          realisation each) at omega_i = 0 and omega_i*
       -> UFF58 time records -> the chain's processing preset (force gated after the burst, T^-1, the record cut
          at the design's T_u) -> Q_eff from the files (H1 averaged over the bursts), checked against the
-         design's 5-95 % band.  The shaker test runs on the updated model itself, so omega_i is exactly its
-         omega_i*: the measured Q_eff lies near the top of that band, whose lower part is the design's omega_i
-         mis-set by the spread of zeta (a single burst can land just above it)
+         design's 5-95 % band.  The shaker test runs on the updated model itself (omega_i exactly its omega_i*:
+         near the top of that band, whose lower part is omega_i mis-set by the spread of zeta; a single burst
+         can land just above it) and on the three beams the hammer tested, at the omega_i* planned from the
+         model: their zeta mis-sets it as in the lab, and their Q_eff spread over the band
 
 Run: ``python validation/workflow_impact.py [--quick] [--out DIR]``.  The shaker test's drive
 (omega0 at omega_r*, N, F0), its omega_i* and its processed record (T_u) come from :func:`febeam.design` on
@@ -74,7 +75,6 @@ def run(out: Path, quick: bool = False) -> dict:
     model_path = Path(shutil.copy(ROOT / "models" / "aluminium.toml", out / "aluminium.toml"))
     base = fb.load_model(model_path)
     truth, chain = base.system, base.measurement  # calibrated to 581.2 rad/s; the file's instruments
-    sensor = _response_sensor(chain)
     dt_h, n_hits = (2e-4, 2) if quick else (1e-4, 5)
     # 1. hammer tests, recorded by the chain -> UFF58
     hammer_files = []
@@ -102,39 +102,46 @@ def run(out: Path, quick: bool = False) -> dict:
     # 4. design the shaker test from the updated model: drive, omega_i*, the usable record and the Q_eff to expect
     plan = fb.design(model, n_mc=20 if quick else 200, seed=0, progress=False).modes[0]
     ex = model.experiment
-    # 5. the designed test, recorded by the chain: the file's simulation length and step (coarser with --quick)
+    # 5. the designed test, recorded by the chain: the file's simulation length and step (coarser with --quick),
+    # on the updated model (omega_i exactly its omega_i*) and on the three beams the hammer tested (omega_i set from
+    # the model, mis-set by their zeta as in the lab: the spread the design's band allows for)
     dt_s, n_bursts = (2e-4, 3) if quick else (ex.dt, 8)
     t = fb.time_grid(ex.duration, dt_s)
-    # the chain's "best" processing with the design's gate (end of the burst) and usable record
-    steps = best_processing(gate=plan.burst_duration, stop=plan.stop)
-    qeff = {}
     rng = np.random.default_rng(10)
-    for label, wi in (("0", 0.0), ("star", plan.omega_i_star)):
-        burst = fb.T(fb.ToneBurst(plan.amplitude, plan.omega0, plan.cycles), wi)
-        res = fb.simulate(model.system, fb.PointForce(burst, at=ex.position), t, outputs=[sensor.output()],
-                          progress="")
-        history = {sensor.quantity: res.outputs[res.names[0]], "force": res.load}
-        funcs = []
-        for _ in range(n_bursts):
-            rec = measure(t, history, chain, rng)
-            funcs += uff.series_functions(rec.t, rec["force"], {"tip": rec[sensor.name]}, ref_node=SHAKER_NODE,
-                                          nodes={"tip": TIP_NODE}, response_quantity=sensor.quantity)
-        path = uff.write_uff(out / f"shaker_omega_i_{label}.uff", funcs)
-        # 6. Q_eff from the file: each burst processed, H1 averaged over them; one burst alone; and the
-        # simulated (noise-free) histories processed alike
-        tt, f, xs = _records([path])
-        bursts = [steps(Processed(tt, x, fr, sensor.quantity, wi)) for fr, x in zip(f, xs)]
-        band = spectral.load_band(bursts[0].t, bursts[0].force, 0.0)  # of the target load (T^-1 applied)
-        select = SelectBand(band.omega_low, band.omega_high, BAND_POINTS)
-        omega = np.linspace(select.low, select.high, select.points)
-        avg = frf_estimate(bursts[0].t, [b.force for b in bursts], [b.response for b in bursts], 0.0, omega)
-        ideal = steps(Processed(t, history[sensor.quantity], history["force"], sensor.quantity, wi))
-        qeff[label] = {"omega_i": wi, "averaged": Q.qeff(avg).q_eff,
-                       "one_burst": Q.qeff(transfer_function(select(bursts[0]))).q_eff,
-                       "noise_free": Q.qeff(transfer_function(select(ideal))).q_eff,
-                       "record": float(bursts[0].t[-1])}
-    return {"identified": ident, "summary": s, "omega_i_star": wi_star, "qeff": qeff, "model": model_path, "plan": plan,
-            "files": hammer_files}
+    shaker = dict(plan=plan, position=ex.position, chain=chain, t=t, n_bursts=n_bursts, rng=rng, out=out)
+    qeff = {label: _shaker_test(model.system, wi, label, **shaker)
+            for label, wi in (("0", 0.0), ("star", plan.omega_i_star))}
+    beams = [_shaker_test(fb.with_modal_damping(truth, [z]), plan.omega_i_star, f"star_beam{k + 1}", **shaker)
+             for k, z in enumerate(TABLE3_ZETA)]
+    return {"identified": ident, "summary": s, "omega_i_star": wi_star, "qeff": qeff, "beams": beams,
+            "model": model_path, "plan": plan, "files": hammer_files}
+
+
+def _shaker_test(system, wi, label, *, plan, position, chain, t, n_bursts, rng, out) -> dict:
+    """The designed burst test of ``system`` at decay exponent ``wi``: recorded -> UFF58 -> processed -> Q_eff."""
+    sensor = _response_sensor(chain)
+    burst = fb.T(fb.ToneBurst(plan.amplitude, plan.omega0, plan.cycles), wi)
+    res = fb.simulate(system, fb.PointForce(burst, at=position), t, outputs=[sensor.output()], progress="")
+    history = {sensor.quantity: res.outputs[res.names[0]], "force": res.load}
+    funcs = []
+    for _ in range(n_bursts):
+        rec = measure(t, history, chain, rng)
+        funcs += uff.series_functions(rec.t, rec["force"], {"tip": rec[sensor.name]}, ref_node=SHAKER_NODE,
+                                      nodes={"tip": TIP_NODE}, response_quantity=sensor.quantity)
+    path = uff.write_uff(out / f"shaker_omega_i_{label}.uff", funcs)
+    # 6. Q_eff from the file: each burst through the chain's "best" processing with the design's gate (end of the
+    # burst) and usable record, H1 averaged over the bursts; one burst alone; the simulated (noise-free)
+    # histories processed alike
+    steps = best_processing(gate=plan.burst_duration, stop=plan.stop)
+    tt, f, xs = _records([path])
+    bursts = [steps(Processed(tt, x, fr, sensor.quantity, wi)) for fr, x in zip(f, xs)]
+    band = spectral.load_band(bursts[0].t, bursts[0].force, 0.0)  # of the target load (T^-1 applied)
+    select = SelectBand(band.omega_low, band.omega_high, BAND_POINTS)
+    omega = np.linspace(select.low, select.high, select.points)
+    avg = frf_estimate(bursts[0].t, [b.force for b in bursts], [b.response for b in bursts], 0.0, omega)
+    ideal = steps(Processed(t, history[sensor.quantity], history["force"], sensor.quantity, wi))
+    return {"omega_i": wi, "averaged": Q.qeff(avg).q_eff, "one_burst": Q.qeff(transfer_function(select(bursts[0]))).q_eff,
+            "noise_free": Q.qeff(transfer_function(select(ideal))).q_eff, "record": float(bursts[0].t[-1])}
 
 
 def report(v: dict) -> str:
@@ -156,11 +163,17 @@ def report(v: dict) -> str:
     for label, q in v["qeff"].items():
         lines.append(f"| Q_eff at omega_i = {q['omega_i']:.4g} rad/s over {q['record']:.4g} s: burst-averaged H1 / "
                      f"one burst / noise-free | {q['averaged']:.5g} / {q['one_burst']:.5g} / {q['noise_free']:.5g} | |")
+    for k, (q, z) in enumerate(zip(v["beams"], TABLE3_ZETA)):
+        lines.append(f"| beam {k + 1} (zeta {z}) at the planned omega_i* = {q['omega_i']:.4g} rad/s: burst-averaged "
+                     f"H1 / one burst / noise-free | {q['averaged']:.5g} / {q['one_burst']:.5g} / "
+                     f"{q['noise_free']:.5g} | |")
     if q_med is not None:
-        q = v["qeff"]["star"]["averaged"]
-        inside = d.chosen.q_low <= q <= d.chosen.q_high
-        lines.append(f"| measured Q_eff at omega_i* inside the design's 5-95 % band | "
-                     f"{'yes' if inside else 'NO'} ({q:.5g} in [{d.chosen.q_low:.5g}, {d.chosen.q_high:.5g}]) | |")
+        measured = [("model", v["qeff"]["star"]["averaged"])] + [
+            (f"beam {k + 1}", q["averaged"]) for k, q in enumerate(v["beams"])]
+        inside = all(d.chosen.q_low <= q <= d.chosen.q_high for _, q in measured)
+        lines.append(f"| measured Q_eff at the planned omega_i* inside the design's 5-95 % band "
+                     f"[{d.chosen.q_low:.5g}, {d.chosen.q_high:.5g}] | {'yes' if inside else 'NO'}: "
+                     + ", ".join(f"{n} {q:.5g}" for n, q in measured) + " | |")
     return "\n".join(lines)
 
 

@@ -109,11 +109,6 @@ def _rms_noise(x: np.ndarray, snr_db: float | None, name: str) -> WhiteNoise:
     return WhiteNoise(rms=float(np.sqrt(np.mean(x**2))) * 10 ** (-snr_db / 20))
 
 
-def _noise_free(chain: MeasurementChain) -> MeasurementChain:
-    return MeasurementChain(tuple(dataclasses.replace(s, noise=NO_NOISE, full_scale=None) for s in chain.sensors),
-                            chain.acquisition, chain.processing)
-
-
 def hammer_test(system: LinearSystem, at, output=None, *, duration: float | None = None, dt: float,
                 pulse: float = 1e-3, amplitude: float = 50.0, n_hits: int = 1,
                 chain: MeasurementChain | None = None, snr_db: float | None = None,
@@ -208,13 +203,12 @@ def hammer_test(system: LinearSystem, at, output=None, *, duration: float | None
                                          name="response")))
     else:
         chain = MeasurementChain(chain.sensors, dataclasses.replace(acq, record_length=duration), chain.processing)
-    recording = chain if _force_sensor(chain) is not None else MeasurementChain(
-        chain.sensors + (Sensor("force", "drive", name="force"),), chain.acquisition, chain.processing)
+    recording = chain.with_force()
     sensor, fsensor = _response_sensor(recording), _force_sensor(recording)
     signals = {sensor.quantity: x, "force": f}
     rng = np.random.default_rng(seed)
     records = tuple(measure(t_sim, signals, recording, rng) for _ in range(n_hits))
-    clean = measure(t_sim, signals, _noise_free(recording), 0)
+    clean = measure(t_sim, signals, recording.noise_free(), 0)
     forces = np.array([r[fsensor.name] for r in records])
     responses = np.array([r[sensor.name] for r in records])
     clean_response = np.array(clean[sensor.name])

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from .. import _checks
 from ..errors import ModelError
 from .acquisition import Acquisition
+from .noise import NO_NOISE
 from .presets import PRESETS
 from .sensors import Sensor
 
@@ -58,6 +60,18 @@ class MeasurementChain:
             if s.name == name:
                 return s
         raise ModelError(f"no sensor named {name!r}; the chain has {', '.join(s.name for s in self.sensors)}")
+
+    def noise_free(self) -> "MeasurementChain":
+        """The same chain without sensor noise and ADC range (band limits, resampling and processing kept)."""
+        return MeasurementChain(tuple(dataclasses.replace(s, noise=NO_NOISE, full_scale=None) for s in self.sensors),
+                                self.acquisition, self.processing)
+
+    def with_force(self) -> "MeasurementChain":
+        """This chain, with an ideal force sensor ``"force"`` (the load as simulated) when it has no force sensor."""
+        if any(s.quantity == "force" for s in self.sensors):
+            return self
+        return MeasurementChain(self.sensors + (Sensor("force", "drive", name="force"),), self.acquisition,
+                                self.processing)
 
     def __repr__(self) -> str:
         a = self.acquisition
