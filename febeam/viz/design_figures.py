@@ -31,9 +31,11 @@ def design_plot(mode_design, axes=None):
     """
     m = mode_design
     if axes is None:
-        from matplotlib.figure import Figure
+        from .figures import fixed_figure
 
-        fig = Figure(figsize=(11.0, 4.2), layout="constrained")
+        fig = fixed_figure((11.0, 4.2), margins=(0.8, 0.15, 0.55, 0.4))
+        gap = 0.95  # [in] for the tick labels and the label of the right panel's y axis
+        fig.subplots_adjust(wspace=gap / ((11.0 - 0.8 - 0.15 - gap) / 2))
         ax_q, ax_e = fig.subplots(1, 2)
     else:
         ax_q, ax_e = axes
@@ -60,7 +62,7 @@ def design_plot(mode_design, axes=None):
     ax_q.set_yscale("log")
     ax_q.set_xlabel("omega_i [rad/s]")
     ax_q.set_ylabel("Q_eff [-]")
-    ax_q.set_title(f"mode {m.mode}: Q_eff against omega_i")
+    ax_q.set_title(f"mode {m.mode}: Q_eff against omega_i", y=1.0)  # y given: not moved after measuring ticks
     ax_q.legend(fontsize=7)
     ax_e.semilogy(m.envelope_t, m.envelope, color="C0", lw=1, label=f"{m.response_quantity} envelope (noise-free)")
     t = np.asarray(m.envelope_t)
@@ -73,7 +75,7 @@ def design_plot(mode_design, axes=None):
     ax_e.set_ylim(floor, float(np.max(m.envelope)) * 3)
     ax_e.set_xlabel("t [s]")
     ax_e.set_ylabel(f"{m.response_quantity} [{m.response_unit}]")
-    ax_e.set_title("response against the noise floor")
+    ax_e.set_title("response against the noise floor", y=1.0)
     ax_e.legend(fontsize=7)
     return fig
 

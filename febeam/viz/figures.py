@@ -16,6 +16,7 @@ None).  Axes carry units; legends say what each curve is.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -29,13 +30,63 @@ from .rerun_log import FrfCurve, Trace
 from .shapes import smooth_deflection
 
 
-def _axes(ax=None, figsize=(6.4, 4.2)):
-    if ax is not None:
-        return ax
+#: Long lines are reduced to what this resolution can show (:func:`~febeam.viz.line_extremes.column_extremes`),
+#: in columns per inch of the Axes' width [1/in]: twice the 150 dpi of :func:`save_figure`, so the saved
+#: line is the one drawn from every sample (every extreme kept), and a zoom of 2x in a viewer still is.
+LINE_RESOLUTION = 300
+
+#: Default margins of a one-Axes figure [in]: left, right, bottom, top (room for the y tick labels of up to
+#: six characters and the axis label, the x labels, a title).
+MARGINS = (0.85, 0.2, 0.55, 0.4)
+
+
+def fixed_figure(figsize, margins=MARGINS):
+    """A Figure with fixed margins [in] (left, right, bottom, top) and no layout engine.
+
+    A layout engine (constrained or tight) measures every text before each
+    save, which draws the figure twice and costs more than the drawing
+    itself; the margins here are fixed for the labels each figure carries.
+    """
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=figsize, layout="constrained")
-    return fig.add_subplot()
+    w, h = figsize
+    left, right, bottom, top = margins
+    fig = Figure(figsize=figsize)
+    fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h, top=1 - top / h)
+    return fig
+
+
+def _axes(ax=None, figsize=(6.4, 4.2), margins=MARGINS):
+    if ax is not None:
+        return ax
+    return fixed_figure(figsize, margins).add_subplot()
+
+
+def _title(ax, text: str, **kw):
+    """Set the title at its place above the Axes (y = 1): not moved after measuring the tick labels, which costs a
+    pass over them at every draw and is needed only for ticks on top."""
+    return ax.set_title(text, y=1.0, **kw)
+
+
+def _below(ax, points: float):
+    """Transform of Axes coordinates shifted down by ``points`` [pt]: text under the x axis at a fixed distance."""
+    from matplotlib.transforms import ScaledTranslation
+
+    return ax.transAxes + ScaledTranslation(0.0, -points / 72.0, ax.figure.dpi_scale_trans)
+
+
+def _plot(ax, x, y, *args, **kw):
+    """``ax.plot(x, y, ...)`` of a line reduced to its per-column extremes when it has many more samples than
+    the Axes has columns at :data:`LINE_RESOLUTION` (the drawing is the same; the Agg time is not)."""
+    from .line_extremes import column_extremes
+
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    columns = max(1, int(np.ceil(ax.get_position().width * ax.figure.get_figwidth() * LINE_RESOLUTION)))
+    if len(x) > 8 * columns:  # at most 4 samples per column are kept: reduce when that at least halves the line
+        keep = column_extremes(x, y, columns)
+        x, y = x[keep], y[keep]
+    return ax.plot(x, y, *args, **kw)
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = 150) -> Path:
@@ -81,11 +132,12 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
     -------
     matplotlib.figure.Figure
     """
-    ax = _axes(ax, figsize=(7.2, 4.8) if record_length is not None else (6.4, 4.2))
+    noted = record_length is not None
+    ax = _axes(ax, figsize=(7.2, 4.8) if noted else (6.4, 4.2), margins=(0.85, 0.2, 0.95 if noted else 0.55, 0.4))
 
     def draw(a, c):
         y = c.magnitude / (np.max(c.magnitude) or 1.0) if normalise else c.magnitude
-        return a.plot(c.omega, y, lw=1.4, label=c.label)[0]
+        return _plot(a, c.omega, y, lw=1.4, label=c.label)[0]
 
     lines = [draw(ax, c) for c in curves]
     if omega_r is not None:
@@ -98,15 +150,15 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
         ax.set_ylabel("amplitude |H(ω)| = |Z(ω)/F(ω)|  [m/N]")
         ax.set_yscale("log")
     ax.set_xlabel("frequency ω  [rad/s]")
-    ax.set_title("Amplitude–frequency response of z(t)")
+    _title(ax, "Amplitude–frequency response of z(t)")
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3)
     if record_length is not None and curves:
         step = float(np.median(np.diff(curves[0].omega)))
-        ax.text(0.5, -0.13, f"record T = {record_length:g} s: resolution 2π/T = {2 * np.pi / record_length:.3g} rad/s; "
+        ax.text(0.5, 0.0, f"record T = {record_length:g} s: resolution 2π/T = {2 * np.pi / record_length:.3g} rad/s; "
                 f"FRF evaluated every {step:.3g} rad/s (exact DTFT).\n"
                 "The side lobes around a peak whose z does not decay are the finite record's (sinc), not damping.",
-                transform=ax.transAxes, ha="center", va="top", fontsize=7.5)
+                transform=_below(ax, 38), ha="center", va="top", fontsize=7.5)
     known = [(c, ln) for c, ln in zip(curves, lines) if c.q_eff and c.omega_peak and c.bandwidth]
     if inset and normalise and known:
         c, ln = max(known, key=lambda p: p[0].q_eff)
@@ -116,7 +168,7 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
         sub.plot(c.omega[keep], c.magnitude[keep] / np.max(c.magnitude), lw=1.2, color=ln.get_color())
         sub.axhline(1 / np.sqrt(2), color="0.6", ls="--", lw=0.8)
         sub.axvspan(c.omega_peak - c.bandwidth / 2, c.omega_peak + c.bandwidth / 2, color=ln.get_color(), alpha=0.15)
-        sub.set_title(f"ωi = {c.omega_i:.4g} rad/s: Δω = {c.bandwidth:.3g} rad/s", fontsize=7.5)
+        _title(sub, f"ωi = {c.omega_i:.4g} rad/s: Δω = {c.bandwidth:.3g} rad/s", fontsize=7.5)
         sub.set_xlabel("ω  [rad/s]", fontsize=7)
         sub.set_ylabel("|H|/max  [–]", fontsize=7)
         sub.tick_params(labelsize=6.5)
@@ -174,7 +226,7 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
             ax.set_xlim(min(0.0, w.min()), max(w.max(), 1.25 * omega_i_star))
     ax.set_xlabel("decay exponent ωi  [rad/s]")
     ax.set_ylabel("effective quality factor Q_eff  [–]")
-    ax.set_title("Q_eff against decay exponent")
+    _title(ax, "Q_eff against decay exponent")
     if np.all(qs > 0) and qs.max() / qs.min() > 30:
         ax.set_yscale("log")
     ax.legend(fontsize=8, loc="upper left")
@@ -215,7 +267,7 @@ def qeff_record_length_plot(record_length, q_eff, ax=None, *, omega_i: float | N
     ax.plot(T, slope * T, "--", color="0.5", lw=1, label=f"proportional fit, {slope:.4g} per s")
     ax.set_xlabel("record length T  [s]")
     ax.set_ylabel("effective quality factor Q_eff  [–]")
-    ax.set_title("Q_eff at the optimal decay exponent grows with T")
+    _title(ax, "Q_eff at the optimal decay exponent grows with T")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return ax.figure
@@ -306,8 +358,8 @@ def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_the
     env = hilbert_envelope(x)
     shown = slice(None) if t_max_shown is None else t <= t_max_shown
     ax = _axes(ax, figsize=(7.2, 4.6))
-    ax.plot(t[shown], unit_scale * x[shown], lw=0.6, color="C0", label="displacement x(t)")
-    ax.plot(t[shown], unit_scale * env[shown], lw=1.4, color="C1", label="Hilbert envelope |x + iH[x]|")
+    _plot(ax, t[shown], unit_scale * x[shown], lw=0.6, color="C0", label="displacement x(t)")
+    _plot(ax, t[shown], unit_scale * env[shown], lw=1.4, color="C1", label="Hilbert envelope |x + iH[x]|")
     k = int(np.argmax(env))
     ax.plot(t[k], unit_scale * env[k], "o", color="C3",
             label=f"simulated X_max = {unit_scale * env[k]:.4g} {unit} at t_max = {t[k]:.4g} s")
@@ -315,14 +367,14 @@ def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_the
         tt = _1d("theory times", theory[0])
         xt = _1d("theory envelope", theory[1], len(tt))
         keep = slice(None) if t_max_shown is None else tt <= t_max_shown
-        ax.plot(tt[keep], unit_scale * xt[keep], "--", lw=1.3, color="k", label=theory_label)
+        _plot(ax, tt[keep], unit_scale * xt[keep], "--", lw=1.3, color="k", label=theory_label)
     if x_max_theory is not None and t_max_theory is not None:
         ax.plot(t_max_theory, unit_scale * x_max_theory, "x", ms=9, mew=2, color="k",
                 label=f"predicted X_max = {unit_scale * x_max_theory:.4g} {unit} at t_max = {t_max_theory:.4g} s")
         ax.axvline(t_max_theory, color="0.5", ls=":", lw=1)
     ax.set_xlabel("time t  [s]")
     ax.set_ylabel(f"displacement x  [{unit}]")
-    ax.set_title("Actual displacement and its envelope")
+    _title(ax, "Actual displacement and its envelope")
     ax.legend(fontsize=7.5, loc="upper right")
     if note:
         ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5, wrap=True,
@@ -361,8 +413,8 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
     if fig is None:
         from matplotlib.figure import Figure
 
-        fig = Figure(figsize=(7.5, 9.0), layout="constrained")
-    axs = fig.subplots(5, 1, gridspec_kw={"height_ratios": [1, 1, 1, 1, 1.3]})
+        fig = Figure(figsize=(7.5, 9.0))
+    axs = _response_axes(fig)
     u = trace.load_unit
     shown = np.ones(len(trace.t), bool) if t_shown is None else trace.t <= t_shown
     rows = (
@@ -372,7 +424,7 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
         (trace.f, f"f  [{u}]", 1.0, "target excitation f(t)"),
     )
     for ax, (v, ylab, k, lab) in zip(axs, rows):
-        ax.plot(trace.t[shown], k * v[shown], lw=0.7, label=lab)
+        _plot(ax, trace.t[shown], k * v[shown], lw=0.7, label=lab)
         ax.set_ylabel(ylab)
         ax.legend(fontsize=8, loc="upper right")
         ax.grid(alpha=0.3)
@@ -397,8 +449,21 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
     ax.legend(fontsize=8, loc="upper right")
     ax.grid(alpha=0.3, which="both")
     span = "" if t_shown is None else f"; signals for t ≤ {t_shown:.3g} s, envelopes over the whole record"
-    fig.suptitle(f"Simulation at {trace.label}{span}", fontsize=10)
+    fig.suptitle(f"Simulation at {trace.label}{span}", fontsize=10, y=1 - 0.12 / fig.get_figheight(), va="top")
     return fig
+
+
+def _response_axes(fig) -> list:
+    """The five Axes of :func:`response_plot`, at fixed places [in]: four signal panels 1 unit high, close
+    together (only the fourth labels its time axis), and the envelope panel 1.3 units high below them."""
+    w, h = fig.get_size_inches()
+    left, right, top, bottom = 0.85, 0.15, 0.4, 0.55  # margins [in]
+    gap, gap_env = 0.12, 0.62  # between the signal panels, above the envelope panel (tick labels, time label) [in]
+    unit = (h - top - bottom - 3 * gap - gap_env) / 5.3
+    kw = dict(left=left / w, right=1 - right / w)
+    signals = fig.add_gridspec(4, 1, top=1 - top / h, bottom=(bottom + 1.3 * unit + gap_env) / h, hspace=gap / unit, **kw)
+    envelope = fig.add_gridspec(1, 1, top=(bottom + 1.3 * unit) / h, bottom=bottom / h, **kw)
+    return [fig.add_subplot(signals[i]) for i in range(4)] + [fig.add_subplot(envelope[0])]
 
 
 # ----------------------------------------------------------- the model
@@ -433,8 +498,10 @@ def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = No
     from .rerun_log import mode_label
     from .shapes import nodal_deflection, node_positions
 
-    ax = _axes(ax, figsize=(7.2, 4.6))
     k = modal.n_modes if n is None else min(int(n), modal.n_modes)
+    ncol = 1 if k <= 8 else 2  # one legend row per mode, each as wide as the figure's text allows
+    below = 0.55 + 0.17 * math.ceil(k / ncol) + 0.1  # x label, then the legend under the Axes [in]
+    ax = _axes(ax, figsize=(7.2 if ncol == 1 else 9.6, 3.9 + below), margins=(0.85, 0.2, below, 0.75))
     shapes = np.asarray(modal.shapes)[:, :k].T
     x, w = smooth_deflection(system, shapes)
     scale = display_scale(system, nodal_deflection(system, shapes))
@@ -442,14 +509,14 @@ def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = No
     span = float(xs[-1] - xs[0]) or 1.0
     marker = "" if system.mesh is not None else "o"
     for j in range(k):
-        ax.plot(x, 1e3 * scale[j] * w[j], marker=marker, lw=1.4, label=mode_label(modal, poles, j))
+        _plot(ax, x, 1e3 * scale[j] * w[j], marker=marker, lw=1.4, label=mode_label(modal, poles, j))
     ax.axhline(0, color="0.5", lw=0.8)
     ax.set_xlabel("position along the beam x  [m]" if system.mesh is not None else "mass number (placed at x = 1, 2, … m)")
     ax.set_ylabel("display-scaled deflection w  [mm]")
-    ax.set_title(f"Mode shapes of {system.name}: each scaled to peak |w| = {DISPLAY_FRACTION:.0%} of L "
-                 f"= {1e3 * DISPLAY_FRACTION * span:.3g} mm\n(the scale of modes.vtu mode_j and of run.rrd; "
+    _title(ax, f"Mode shapes of {system.name}: each scaled to peak |w| = {DISPLAY_FRACTION:.0%} of L "
+                 f"= {1e3 * DISPLAY_FRACTION * span:.3g} mm\n(the scale of modes.vtu mode_j and of run.rrd;\n"
                  "mass-normalised shapes: modes.vtu mode_j_mass_normalised)", fontsize=9)
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=_below(ax, 36), ncol=ncol)
     ax.grid(alpha=0.3)
     return ax.figure
 
@@ -485,7 +552,7 @@ def pole_map_plot(poles, ax=None, *, highlight: int | None = None):
                 label=f"target mode {highlight}: ωi* = {poles.omega_i[k]:.4g} rad/s")
     ax.set_xlabel("real part ωr* (damped frequency)  [rad/s]")
     ax.set_ylabel("imaginary part ωi* (optimal decay exponent)  [rad/s]")
-    ax.set_title("Complex poles ω* = ωr* + i ωi*")
+    _title(ax, "Complex poles ω* = ωr* + i ωi*")
     if poles.n_modes > 1 and np.all(poles.omega_r > 0) and poles.omega_r.max() / poles.omega_r.min() > 20:
         ax.set_xscale("log")
     if poles.n_modes > 1 and np.all(poles.omega_i > 0) and poles.omega_i.max() / poles.omega_i.min() > 20:
@@ -542,7 +609,7 @@ def convergence_plot(n_elements, omega, omega_exact, ax=None, *, expected_rate: 
         ax.loglog(n, y0 * (n / n[0]) ** (-expected_rate), "k--", lw=0.8, label=f"h^{expected_rate:g} reference")
     ax.set_xlabel("number of elements n  (h = L / n)")
     ax.set_ylabel("relative frequency error |ω_FE − ω| / ω  [–]")
-    ax.set_title("Finite-element convergence")
+    _title(ax, "Finite-element convergence")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
     return ax.figure

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -138,48 +139,67 @@ def run_figures(run, folder: str | os.PathLike) -> dict[str, Path]:
     figure; ``qeff_vs_omega_i.png`` draws the closed-form sweep of
     :func:`qeff_curve` through the run's points; the response figures show
     the burst and its decay (:func:`~febeam.viz.rerun_log.event_window`) and
-    the envelopes on a log scale; ``envelope.png`` adds eq. 2-18.
+    the envelopes on a log scale; ``envelope.png`` adds eq. 2-18.  Each
+    figure is drawn once, when it is written (:func:`figure_writers`).
     """
+    return {name: write() for name, write in figure_writers(run, folder).items()}
+
+
+def figure_writers(run, folder: str | os.PathLike) -> dict[str, Callable[[], Path]]:
+    """What :func:`run_figures` writes: {name: write}, where ``write()`` draws that figure, saves it into
+    ``folder`` and returns its path.  Nothing is drawn or computed before ``write()`` is called (the
+    closed-form sweep of ``qeff_vs_omega_i.png`` included)."""
     from .rerun_log import event_window
 
     folder = Path(folder)
-    out: dict[str, Path] = {}
-    curves = frf_curves(run)
-    fig = frf_plot(curves, omega_r=run.omega_r_star, record_length=run.duration)
-    fig.axes[0].set_title(f"{run.model_name}: amplitude–frequency response of z(t) for each ωi")
-    out["frf"] = save_figure(fig, folder / "frf.png")
-    qs = [(s.omega_i, s.q_eff) for s in run.simulations if s.q_eff is not None]
-    if run.omega_i_star > 0:
+    best, ref = run.target, run.reference
+    writers: dict[str, Callable[[], Path]] = {}
+
+    def frf() -> Path:
+        fig = frf_plot(frf_curves(run), omega_r=run.omega_r_star, record_length=run.duration)
+        fig.axes[0].set_title(f"{run.model_name}: amplitude–frequency response of z(t) for each ωi")
+        return save_figure(fig, folder / "frf.png")
+
+    def qeff() -> Path:
+        qs = [(s.omega_i, s.q_eff) for s in run.simulations if s.q_eff is not None]
         wi, q = qeff_curve(run)
-        sim = np.array(qs).T if qs else None
-        fig = qeff_omega_i_plot(wi, q, omega_i_star=run.omega_i_star, simulated=sim,
+        fig = qeff_omega_i_plot(wi, q, omega_i_star=run.omega_i_star, simulated=np.array(qs).T if qs else None,
                                 label=f"closed-form sweep: sine drive, T = {run.duration:g} s (eq. 3-3)",
                                 simulated_label=f"this run ({signal_kind(run.signal)}, FRF of z/f)")
         fig.axes[0].set_title(f"{run.model_name}: Q_eff of mode {run.target_mode} against ωi")
-        out["qeff"] = save_figure(fig, folder / "qeff_vs_omega_i.png")
-    out["modes"] = save_figure(mode_shapes_plot(run.system, run.modal, poles=run.poles), folder / "modes.png")
-    out["poles"] = save_figure(pole_map_plot(run.poles, highlight=run.target_mode), folder / "poles.png")
-    trs = traces(run)
-    window = event_window(trs)
-    tr = {t.omega_i: t for t in trs}
-    best = run.target
-    out["response"] = save_figure(response_plot(tr[best.omega_i], t_shown=window), folder / "response_optimal.png")
-    ref = run.reference
+        return save_figure(fig, folder / "qeff_vs_omega_i.png")
+
+    def response(sim, name: str):
+        def write() -> Path:
+            trs = traces(run)
+            tr = {t.omega_i: t for t in trs}
+            return save_figure(response_plot(tr[sim.omega_i], t_shown=event_window(trs)), folder / name)
+        return write
+
+    def envelope() -> Path:
+        # Fig. 3-3: the displacement at omega_i* and its envelope, with eq. 2-18 for the target mode alone.
+        kw = {}
+        if best.omega_i > 0:
+            env, x_max, t_max = _theory_envelope(run, best.t)
+            kw = dict(theory=(best.t, env), x_max_theory=x_max, t_max_theory=t_max,
+                      theory_label="eq. 2-18: F0 t e^(−ωi* t) / (2 m ωr*), sustained sine at ωr*, target mode alone")
+            sig = run.signal
+            if signal_kind(sig) == "burst" or not math.isclose(sig.omega0, run.omega_r_star, rel_tol=1e-3):
+                kw["note"] = (f"this run drives a {signal_kind(sig)} at ω0 = {sig.omega0:.5g} rad/s"
+                              + (f" ending at t = {sig.duration:.3g} s" if hasattr(sig, "duration") else "")
+                              + f", not the sustained sine at ωr* = {run.omega_r_star:.5g} rad/s of eq. 2-18")
+        fig = envelope_plot(best.t, best.x, t_max_shown=min(best.t[-1], 5.0 / max(best.omega_i, 1e-9)), **kw)
+        fig.axes[0].set_title(f"{run.model_name}: x(t) at {run.output.description} for ωi = {best.omega_i:.4g} rad/s")
+        return save_figure(fig, folder / "envelope.png")
+
+    writers["frf"] = frf
+    if run.omega_i_star > 0:
+        writers["qeff"] = qeff
+    writers["modes"] = lambda: save_figure(mode_shapes_plot(run.system, run.modal, poles=run.poles),
+                                           folder / "modes.png")
+    writers["poles"] = lambda: save_figure(pole_map_plot(run.poles, highlight=run.target_mode), folder / "poles.png")
+    writers["response"] = response(best, "response_optimal.png")
     if ref is not None and ref is not best:
-        out["response_reference"] = save_figure(response_plot(tr[ref.omega_i], t_shown=window),
-                                                folder / "response_omega_i_0.png")
-    # Fig. 3-3: the displacement at omega_i* and its envelope, with eq. 2-18 for the target mode alone.
-    kw = {}
-    if best.omega_i > 0:
-        env, x_max, t_max = _theory_envelope(run, best.t)
-        kw = dict(theory=(best.t, env), x_max_theory=x_max, t_max_theory=t_max,
-                  theory_label="eq. 2-18: F0 t e^(−ωi* t) / (2 m ωr*), sustained sine at ωr*, target mode alone")
-        sig = run.signal
-        if signal_kind(sig) == "burst" or not math.isclose(sig.omega0, run.omega_r_star, rel_tol=1e-3):
-            kw["note"] = (f"this run drives a {signal_kind(sig)} at ω0 = {sig.omega0:.5g} rad/s"
-                          + (f" ending at t = {sig.duration:.3g} s" if hasattr(sig, "duration") else "")
-                          + f", not the sustained sine at ωr* = {run.omega_r_star:.5g} rad/s of eq. 2-18")
-    fig = envelope_plot(best.t, best.x, t_max_shown=min(best.t[-1], 5.0 / max(best.omega_i, 1e-9)), **kw)
-    fig.axes[0].set_title(f"{run.model_name}: x(t) at {run.output.description} for ωi = {best.omega_i:.4g} rad/s")
-    out["envelope"] = save_figure(fig, folder / "envelope.png")
-    return out
+        writers["response_reference"] = response(ref, "response_omega_i_0.png")
+    writers["envelope"] = envelope
+    return writers
