@@ -270,3 +270,18 @@ def test_trace_refuses_derivatives_of_z():
     res = fb.simulate(sys_, load, t, outputs=["x1"], shift=5.0)
     tr = trace_from_transient(res)
     np.testing.assert_allclose(tr.x * np.exp(5.0 * t), tr.z, rtol=1e-12)
+
+
+def test_a_series_longer_than_max_samples_keeps_every_peak(tmp_path):
+    # 1e5 samples at 5.7 per period: a stride of 20 would leave about one sample per period and miss the peaks
+    t = np.arange(100_000) * 1e-4
+    x = np.exp(-0.3 * t) * np.sin(2 * np.pi * 1750.0 * t + 0.1)
+    path = tmp_path / "long.rrd"
+    write_recording(path, traces=[Trace(0.0, t, x, np.cos(t))], max_samples=5000)
+    tt, v = rrd_read.scalars(path, f"/response/x/{omega_i_key(0.0)}")
+    assert len(v) <= 5000 and tt[0] == 0.0 and tt[-1] == pytest.approx(t[-1], abs=1e-9)
+    assert v.max() == x.max() and v.min() == x.min()
+    # each of the 1250 spans of 80 samples keeps its own maximum: the upper envelope of the file is e^(-0.3 t)
+    span = np.minimum((tt / t[-1] * 1250).astype(int), 1249)
+    top = np.array([v[span == k].max() for k in range(1250)])
+    np.testing.assert_allclose(top, np.exp(-0.3 * (np.arange(1250) + 0.5) * t[-1] / 1250), rtol=2e-3)

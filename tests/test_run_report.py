@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from febeam.errors import AnalysisError
 from febeam.experiment.run import run_experiment
 from febeam.frequency.theory import qeff_finite
 from febeam.model.modelfile import load_model
@@ -29,3 +30,26 @@ def test_qeff_curve_follows_the_finite_record_theory_through_its_peak(short_run)
     np.testing.assert_allclose(q, theory, rtol=0.03)
     k = int(np.argmax(q))
     assert abs(wi[k] - wi[np.argmax(theory)]) <= np.max(np.diff(wi))
+
+
+def test_figures_drawn_in_a_forked_process_are_those_drawn_here(short_run, tmp_path):
+    serial, forked = tmp_path / "serial", tmp_path / "forked"
+    serial.mkdir()
+    forked.mkdir()
+    a = run_report.run_figures(short_run, serial, processes=1)
+    b = run_report.run_figures(short_run, forked, processes=2)
+    assert list(a) == list(b) == ["frf", "qeff", "modes", "poles", "response", "response_reference", "envelope"]
+    for name in a:  # the same drawing, byte for byte
+        assert a[name].parent == serial and b[name].parent == forked
+        assert a[name].read_bytes() == b[name].read_bytes(), name
+    assert sorted(p.name for p in forked.iterdir()) == sorted(p.name for p in serial.iterdir())
+
+
+def test_a_failure_in_the_forked_process_is_raised_here():
+    def broken():
+        raise ZeroDivisionError("in the child")
+
+    with pytest.raises(ZeroDivisionError, match="in the child"):
+        run_report._written_in_fork({"broken": broken}, {"fine": lambda: "here"})
+    with pytest.raises(AnalysisError, match="processes must be 1 or 2, got 3"):
+        run_report.run_figures(None, ".", processes=3)

@@ -161,3 +161,46 @@ def test_mode_shapes_plot_uses_the_vtu_display_scale(beam_system):
     for line in ax.get_lines()[:3]:  # peak |w| = 10 % of L = 13 mm (the cantilever's tip is a node)
         assert np.abs(line.get_ydata()).max() == pytest.approx(13.0, rel=1e-9)
     assert "10% of L" in ax.get_title() and "mode_j_mass_normalised" in ax.get_title()
+
+
+def test_a_long_record_is_drawn_from_its_column_extremes():
+    # 4e5 samples on a 6.5 in panel: far more than the 300 columns per inch the line is reduced to
+    t = np.arange(400_000) * 2.5e-5
+    x = 1e-3 * np.exp(-0.5 * t) * np.sin(2 * np.pi * 2000.0 * t)
+    fig = figures.response_plot(Trace(0.5, t, x, np.sin(t), output="tip"))
+    tx, y = fig.axes[0].get_lines()[0].get_data()
+    columns = int(np.ceil(fig.axes[0].get_position().width * fig.get_figwidth() * figures.LINE_RESOLUTION))
+    assert len(tx) <= 4 * columns < len(t) / 10
+    assert tx[0] == t[0] and tx[-1] == t[-1]  # the endpoints
+    assert y.max() == 1e3 * x.max() and y.min() == 1e3 * x.min()  # the extremes, as drawn in mm
+    np.testing.assert_array_equal(y, 1e3 * x[np.searchsorted(t, tx)])  # samples of the record, not averages
+
+
+def _inside(fig):
+    """The figure has no layout engine (one draw per save) and all its text lies inside it."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    assert fig.get_layout_engine() is None
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    box = fig.get_tightbbox(canvas.get_renderer())  # [in]: every label, legend, note and title
+    W, H = fig.get_size_inches()
+    assert box.x0 >= 0 and box.y0 >= 0 and box.x1 <= W and box.y1 <= H, (box, W, H)
+
+
+def test_the_fixed_margins_hold_every_label(beam_system):
+    w = np.linspace(90, 110, 2001)
+    c = FrfCurve(5.0, w, np.abs(np.sinc((w - 100) * 10 / (2 * np.pi))), q_eff=100.0, omega_peak=100.0, bandwidth=0.56)
+    _inside(figures.frf_plot([c], record_length=10.0))
+    _inside(figures.frf_plot([c], normalise=False))
+    A, a = 2e-3, 5.0
+    t = np.arange(0, 1.0, 1e-4)
+    _inside(figures.envelope_plot(t, A * t * np.exp(-a * t) * np.sin(99.87 * t), theory=(t, A * t * np.exp(-a * t)),
+                                  x_max_theory=A / (a * np.e), t_max_theory=1 / a, note="a note on the drive"))
+    wi = np.linspace(0, 10, 101)
+    _inside(figures.qeff_omega_i_plot(wi, 1 / (np.abs(wi - 5.2) + 1e-3), omega_i_star=5.0))  # log y up to 1e3
+    tr = Trace(2.0, t, -0.1234 * np.sin(50 * t) * np.exp(-2 * t), -4e3 * np.sin(50 * t), output="tip")  # f to 3e4: ticks "−20000"
+    _inside(figures.response_plot(tr, t_shown=0.5))
+    damped = beam_system.with_rayleigh(0.0, 2 * 0.028 / 549.2)
+    _inside(figures.mode_shapes_plot(beam_system, febeam.modes(beam_system, 6), poles=febeam.poles(damped, 6)))
+    _inside(figures.pole_map_plot(febeam.poles(damped, 6), highlight=1))

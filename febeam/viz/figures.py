@@ -37,7 +37,7 @@ LINE_RESOLUTION = 300
 
 #: Default margins of a one-Axes figure [in]: left, right, bottom, top (room for the y tick labels of up to
 #: six characters and the axis label, the x labels, a title).
-MARGINS = (0.85, 0.2, 0.55, 0.4)
+MARGINS = (0.9, 0.2, 0.55, 0.4)
 
 
 def fixed_figure(figsize, margins=MARGINS):
@@ -133,7 +133,7 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
     matplotlib.figure.Figure
     """
     noted = record_length is not None
-    ax = _axes(ax, figsize=(7.2, 4.8) if noted else (6.4, 4.2), margins=(0.85, 0.2, 0.95 if noted else 0.55, 0.4))
+    ax = _axes(ax, figsize=(7.2, 4.8) if noted else (6.4, 4.2), margins=(0.9, 0.2, 0.95 if noted else 0.55, 0.4))
 
     def draw(a, c):
         y = c.magnitude / (np.max(c.magnitude) or 1.0) if normalise else c.magnitude
@@ -457,7 +457,7 @@ def _response_axes(fig) -> list:
     """The five Axes of :func:`response_plot`, at fixed places [in]: four signal panels 1 unit high, close
     together (only the fourth labels its time axis), and the envelope panel 1.3 units high below them."""
     w, h = fig.get_size_inches()
-    left, right, top, bottom = 0.85, 0.15, 0.4, 0.55  # margins [in]
+    left, right, top, bottom = 0.95, 0.15, 0.4, 0.55  # margins [in]: y tick labels of up to six characters
     gap, gap_env = 0.12, 0.62  # between the signal panels, above the envelope panel (tick labels, time label) [in]
     unit = (h - top - bottom - 3 * gap - gap_env) / 5.3
     kw = dict(left=left / w, right=1 - right / w)
@@ -501,7 +501,7 @@ def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = No
     k = modal.n_modes if n is None else min(int(n), modal.n_modes)
     ncol = 1 if k <= 8 else 2  # one legend row per mode, each as wide as the figure's text allows
     below = 0.55 + 0.17 * math.ceil(k / ncol) + 0.1  # x label, then the legend under the Axes [in]
-    ax = _axes(ax, figsize=(7.2 if ncol == 1 else 9.6, 3.9 + below), margins=(0.85, 0.2, below, 0.75))
+    ax = _axes(ax, figsize=(7.2 if ncol == 1 else 9.6, 3.9 + below), margins=(0.9, 0.2, below, 0.75))
     shapes = np.asarray(modal.shapes)[:, :k].T
     x, w = smooth_deflection(system, shapes)
     scale = display_scale(system, nodal_deflection(system, shapes))

@@ -797,10 +797,14 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
 
 
 # ------------------------------------------------------------ whole files
-def _decimate(n: int, max_samples: int | None) -> np.ndarray:
-    if max_samples is None or n <= max_samples:
-        return np.arange(n)
-    return np.arange(0, n, math.ceil(n / max_samples))
+def _decimate(t: np.ndarray, values: np.ndarray, max_samples: int | None) -> np.ndarray:
+    """Indices of at most ``max_samples`` samples of a series that keep its every extreme: the first, last,
+    lowest and highest of each of ``max_samples // 4`` spans of time (a stride would miss the peaks)."""
+    from .line_extremes import column_extremes
+
+    if max_samples is None or len(t) <= max_samples:
+        return np.arange(len(t))
+    return column_extremes(t, values, max(1, max_samples // 4))
 
 
 def write_recording(
@@ -846,7 +850,10 @@ def write_recording(
     frame_dt : float, optional
         Time between animation frames [s]; default: spread over the record.
     max_samples : int, optional
-        Most samples per time series (evenly strided); default: all.
+        Most samples per time series; a longer one keeps the first, last,
+        lowest and highest sample of each of ``max_samples // 4`` equal spans
+        of time (:func:`~febeam.viz.line_extremes.column_extremes`), so that
+        every peak is in the file.  Default: all.
 
     Returns
     -------
@@ -889,15 +896,14 @@ def write_recording(
             rec.log("/beam/deflection", rr.AnyValues(deflection_scale=scale), static=True, strict=True)
         for i, tr in enumerate(traces):
             color = PALETTE[i % len(PALETTE)]
-            keep = _decimate(len(tr.t), max_samples)
-            t = tr.t[keep]
             for ent, values, name in (
                 (f"/response/x/{tr.key}", tr.x, f"x [m] ({tr.output}), {tr.label}"),
                 (f"/response/z/{tr.key}", tr.z, f"z [m] ({tr.output}), {tr.label}"),
                 (f"/excitation/F/{tr.key}", tr.F, f"F [{tr.load_unit}], {tr.label}"),
                 (f"/excitation/f/{tr.key}", tr.f, f"f [{tr.load_unit}], {tr.label}"),
             ):
-                log_series(rec, ent, t, values[keep], name=name, color=color)
+                keep = _decimate(tr.t, values, max_samples)
+                log_series(rec, ent, tr.t[keep], values[keep], name=name, color=color)
                 entities.append(ent)
             if system is not None:
                 paths, n = log_deflection(rec, system, tr, index=i, scale=scale or 1.0,

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import AnalysisError
 from ..experiment.run import signal_kind
 from .figures import (envelope_plot, frf_plot, mode_shapes_plot, pole_map_plot, qeff_omega_i_plot,
                       response_plot, save_figure)
@@ -131,7 +132,7 @@ def _theory_envelope(run, t: np.ndarray):
     return amp * t * np.exp(-best.omega_i * t), amp / (math.e * best.omega_i), 1.0 / best.omega_i
 
 
-def run_figures(run, folder: str | os.PathLike) -> dict[str, Path]:
+def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None) -> dict[str, Path]:
     """Write the run's figures (PNG) into ``folder``; return {name: path}.
 
     ``frf.png`` (normalised amplitude-frequency curves of every omega_i, with
@@ -141,8 +142,78 @@ def run_figures(run, folder: str | os.PathLike) -> dict[str, Path]:
     the burst and its decay (:func:`~febeam.viz.rerun_log.event_window`) and
     the envelopes on a log scale; ``envelope.png`` adds eq. 2-18.  Each
     figure is drawn once, when it is written (:func:`figure_writers`).
+
+    Parameters
+    ----------
+    run : RunResult
+        The run.
+    folder : str or path-like
+        Existing folder to write into.
+    processes : int, optional
+        1: draw every figure in this process.  2: draw the model and
+        response figures in a forked copy of this process while this one
+        computes the Q_eff sweep and draws the rest.  Default: 2 where
+        that is safe and can help (the ``fork`` start method exists, this
+        process runs a single thread, two CPUs are available), else 1.
     """
-    return {name: write() for name, write in figure_writers(run, folder).items()}
+    if processes not in (None, 1, 2):
+        raise AnalysisError(f"processes must be 1 or 2, got {processes!r}")
+    writers = figure_writers(run, folder)
+    if processes is None:
+        processes = 2 if _can_fork() else 1
+    if processes == 1:
+        return {name: write() for name, write in writers.items()}
+    elsewhere = [n for n in ("modes", "poles", "response", "response_reference") if n in writers]
+    done = _written_in_fork({n: writers[n] for n in elsewhere},
+                            {n: w for n, w in writers.items() if n not in elsewhere})
+    return {name: done[name] for name in writers}
+
+
+def _can_fork() -> bool:
+    import multiprocessing
+    import threading
+
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    # a fork copies only the calling thread: with other threads running, a lock one of them holds stays held
+    return "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1 and cpus >= 2
+
+
+def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Callable[[], Path]]) -> dict[str, Path]:
+    """Call the writers ``there`` in a forked child and those ``here`` meanwhile; {name: path} of all."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    receive, send = ctx.Pipe(duplex=False)
+
+    def child() -> None:
+        try:
+            result = ("ok", {name: write() for name, write in there.items()})
+        except BaseException as exc:  # noqa: BLE001 -- every failure goes back to the parent
+            result = ("error", exc)
+        try:
+            send.send(result)
+        except Exception:  # an exception that does not pickle: send its text
+            send.send(("error", AnalysisError(f"drawing a figure failed: {result[1]!r}")))
+
+    proc = ctx.Process(target=child, name="febeam-figures", daemon=True)
+    proc.start()
+    send.close()  # the child holds the only writing end: its death ends receive.recv() with EOFError
+    status = None
+    try:
+        done = {name: write() for name, write in here.items()}
+        try:
+            status, value = receive.recv()
+        except EOFError:
+            status, value = "error", None
+    finally:
+        if status is None:  # this process failed: the child's figures are not wanted
+            proc.terminate()
+        proc.join()
+        receive.close()
+    if status == "error":
+        raise value or AnalysisError(f"the process drawing {', '.join(there)} ended without a result "
+                                     f"(exit code {proc.exitcode})")
+    return {**done, **value}
 
 
 def figure_writers(run, folder: str | os.PathLike) -> dict[str, Callable[[], Path]]:
