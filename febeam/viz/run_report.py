@@ -163,6 +163,9 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None)
         processes = 2 if _can_fork() else 1
     if processes == 1:
         return {name: write() for name, write in writers.items()}
+    import matplotlib.backends.backend_agg  # noqa: F401 -- imported once, before the fork, not by each process
+    import matplotlib.figure  # noqa: F401
+
     elsewhere = [n for n in ("modes", "poles", "response", "response_reference") if n in writers]
     done = _written_in_fork({n: writers[n] for n in elsewhere},
                             {n: w for n, w in writers.items() if n not in elsewhere})
