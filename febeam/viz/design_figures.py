@@ -33,9 +33,9 @@ def design_plot(mode_design, axes=None):
     if axes is None:
         from .figures import fixed_figure
 
-        fig = fixed_figure((11.0, 4.2), margins=(0.8, 0.15, 0.55, 0.4))
-        gap = 0.95  # [in] for the tick labels and the label of the right panel's y axis
-        fig.subplots_adjust(wspace=gap / ((11.0 - 0.8 - 0.15 - gap) / 2))
+        fig = fixed_figure((11.0, 4.2), margins=(0.75, 0.15, 0.55, 0.32))
+        gap = 0.8  # [in] for the tick labels (10^-6) and the label of the right panel's y axis
+        fig.subplots_adjust(wspace=gap / ((11.0 - 0.75 - 0.15 - gap) / 2))
         ax_q, ax_e = fig.subplots(1, 2)
     else:
         ax_q, ax_e = axes

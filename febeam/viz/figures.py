@@ -37,7 +37,7 @@ LINE_RESOLUTION = 300
 
 #: Default margins of a one-Axes figure [in]: left, right, bottom, top (room for the y tick labels of up to
 #: six characters and the axis label, the x labels, a title).
-MARGINS = (0.9, 0.2, 0.55, 0.4)
+MARGINS = (0.9, 0.2, 0.55, 0.32)
 
 
 def fixed_figure(figsize, margins=MARGINS):
@@ -139,7 +139,7 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
     matplotlib.figure.Figure
     """
     noted = record_length is not None
-    ax = _axes(ax, figsize=(7.2, 4.8) if noted else (6.4, 4.2), margins=(0.9, 0.2, 0.95 if noted else 0.55, 0.4))
+    ax = _axes(ax, figsize=(7.2, 4.8) if noted else (6.4, 4.2), margins=(0.9, 0.2, 0.95 if noted else 0.55, 0.32))
 
     def draw(a, c):
         y = c.magnitude / (np.max(c.magnitude) or 1.0) if normalise else c.magnitude
