@@ -12,6 +12,13 @@ None).  Axes carry units; legends say what each curve is.
   X_max / t_max marks (Fig. 3-3, eq. 2-18);
 * :func:`response_plot` -- x, z, F and f of one simulation;
 * :func:`mode_shapes_plot`, :func:`pole_map_plot`, :func:`convergence_plot`.
+
+A new Figure has fixed margins (:func:`fixed_figure`), not a layout engine,
+so that a save draws it once.  A line with many more samples than its Axes
+has columns at :data:`LINE_RESOLUTION` is drawn from the first, last, lowest
+and highest sample of each column
+(:func:`~febeam.viz.line_extremes.column_extremes`): the same picture, every
+extreme kept; ``get_lines()`` then holds those samples.
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Run ``python validation/benchmarks/run_figures.py [--quick] [--baseline DIR] [--repeats N] [--keep DIR]``.
 Each repeat is a fresh interpreter that runs the experiment of ``models/acrylic.toml`` (``--quick``: a
 2 s record instead of 10 s) and then times ``run_figures`` alone: wall time and the CPU time of the
-process, which depends less on what else the machine runs.  ``--baseline DIR`` points at another
+process and of the children it waited for, which depends less on what else the machine runs.  ``--baseline DIR`` points at another
 checkout of febeam (an older commit, say, from ``git archive``): its runs alternate with this
 checkout's so that both see the same load, and the ratio of the medians is printed.  ``--keep DIR``
 leaves the last PNGs of each checkout in ``DIR/<checkout>`` to look at.
@@ -30,9 +30,13 @@ from febeam.model.modelfile import load_model
 run = run_experiment(load_model("models/acrylic.toml"), duration=float(sys.argv[2]) or None)
 import matplotlib.figure  # the import is not the figures' work: both checkouts pay it alike
 from febeam.viz.run_report import run_figures
-w0, c0 = time.perf_counter(), time.process_time()
+import resource
+def cpu():  # this process and the children it waited for (a figure process, say) [s]
+    c = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + c.ru_utime + c.ru_stime
+w0, c0 = time.perf_counter(), cpu()
 files = run_figures(run, Path(sys.argv[1]))
-print(json.dumps({"wall": time.perf_counter() - w0, "cpu": time.process_time() - c0, "n": len(files)}))
+print(json.dumps({"wall": time.perf_counter() - w0, "cpu": cpu() - c0, "n": len(files)}))
 """
 
 
@@ -50,13 +54,13 @@ def time_once(root: Path, out: Path, duration: float) -> dict:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--quick", action="store_true", help="a 2 s record, two runs (CI)")
-    p.add_argument("--repeats", type=int, help="runs per checkout (default 3, --quick 2)")
+    p.add_argument("--quick", action="store_true", help="a 2 s record, one run (CI)")
+    p.add_argument("--repeats", type=int, help="runs per checkout (default 3, --quick 1)")
     p.add_argument("--root", type=Path, default=ROOT, help="febeam checkout to time (default: this one)")
     p.add_argument("--baseline", type=Path, help="another febeam checkout, timed alternately with --root")
     p.add_argument("--keep", type=Path, help="leave the last PNGs of each checkout in KEEP/<checkout>")
     a = p.parse_args(argv)
-    repeats = a.repeats or (2 if a.quick else 3)
+    repeats = a.repeats or (1 if a.quick else 3)
     duration = 2.0 if a.quick else 0.0  # 0: the model's own record (10 s)
     roots = {"this": a.root} if a.baseline is None else {"baseline": a.baseline, "this": a.root}
     print(f"run_figures of models/acrylic.toml{' (2 s record)' if a.quick else ''}, median of {repeats} "
