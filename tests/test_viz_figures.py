@@ -204,3 +204,15 @@ def test_the_fixed_margins_hold_every_label(beam_system):
     damped = beam_system.with_rayleigh(0.0, 2 * 0.028 / 549.2)
     _inside(figures.mode_shapes_plot(beam_system, febeam.modes(beam_system, 6), poles=febeam.poles(damped, 6)))
     _inside(figures.pole_map_plot(febeam.poles(damped, 6), highlight=1))
+
+
+def test_response_plot_in_a_figure_that_lays_itself_out():
+    import io
+
+    t = np.linspace(0, 1, 2001)
+    fig = Figure(figsize=(7.5, 9.0), layout="constrained")
+    assert figures.response_plot(Trace(1.0, t, np.sin(50 * t), np.cos(50 * t)), fig=fig) is fig
+    assert len(fig.axes) == 5 and fig.get_layout_engine() is not None
+    fig.savefig(io.BytesIO(), format="png")
+    tops = [ax.get_position().y1 for ax in fig.axes]
+    assert tops == sorted(tops, reverse=True)  # stacked, top to bottom

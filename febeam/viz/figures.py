@@ -469,6 +469,8 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
 def _response_axes(fig) -> list:
     """The five Axes of :func:`response_plot`, at fixed places [in]: four signal panels 1 unit high, close
     together (only the fourth labels its time axis), and the envelope panel 1.3 units high below them."""
+    if fig.get_layout_engine() is not None:  # the caller's figure lays itself out: one grid for the engine
+        return list(fig.subplots(5, 1, gridspec_kw={"height_ratios": [1, 1, 1, 1, 1.3]}))
     w, h = fig.get_size_inches()
     left, right, top, bottom = 0.95, 0.15, 0.4, 0.55  # margins [in]: y tick labels of up to six characters
     gap, gap_env = 0.12, 0.62  # between the signal panels, above the envelope panel (tick labels, time label) [in]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -152,8 +153,8 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None)
     processes : int, optional
         1: draw every figure in this process.  2: draw the model and
         response figures in a forked copy of this process while this one
-        computes the Q_eff sweep and draws the rest.  Default: 2 where
-        that is safe and can help (the ``fork`` start method exists, this
+        computes the Q_eff sweep and draws the rest (the same PNGs, byte
+        for byte).  Default: 2 where that is safe and can help (Linux, this
         process runs a single thread, two CPUs are available), else 1.
     """
     if processes not in (None, 1, 2):
@@ -176,9 +177,11 @@ def _can_fork() -> bool:
     import multiprocessing
     import threading
 
-    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    if not sys.platform.startswith("linux"):  # macOS: system libraries (Accelerate BLAS) are not fork-safe
+        return False
     # a fork copies only the calling thread: with other threads running, a lock one of them holds stays held
-    return "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1 and cpus >= 2
+    return ("fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+            and len(os.sched_getaffinity(0)) >= 2)
 
 
 def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Callable[[], Path]]) -> dict[str, Path]:
