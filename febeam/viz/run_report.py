@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import math
 import os
+import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import AnalysisError
 from ..experiment.run import signal_kind
 from .figures import (envelope_plot, frf_plot, mode_shapes_plot, pole_map_plot, qeff_omega_i_plot,
                       response_plot, save_figure)
@@ -130,7 +133,7 @@ def _theory_envelope(run, t: np.ndarray):
     return amp * t * np.exp(-best.omega_i * t), amp / (math.e * best.omega_i), 1.0 / best.omega_i
 
 
-def run_figures(run, folder: str | os.PathLike) -> dict[str, Path]:
+def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None) -> dict[str, Path]:
     """Write the run's figures (PNG) into ``folder``; return {name: path}.
 
     ``frf.png`` (normalised amplitude-frequency curves of every omega_i, with
@@ -138,48 +141,142 @@ def run_figures(run, folder: str | os.PathLike) -> dict[str, Path]:
     figure; ``qeff_vs_omega_i.png`` draws the closed-form sweep of
     :func:`qeff_curve` through the run's points; the response figures show
     the burst and its decay (:func:`~febeam.viz.rerun_log.event_window`) and
-    the envelopes on a log scale; ``envelope.png`` adds eq. 2-18.
+    the envelopes on a log scale; ``envelope.png`` adds eq. 2-18.  Each
+    figure is drawn once, when it is written (:func:`figure_writers`).
+
+    Parameters
+    ----------
+    run : RunResult
+        The run.
+    folder : str or path-like
+        Existing folder to write into.
+    processes : int, optional
+        1: draw every figure in this process.  2: draw the model and
+        response figures in a forked copy of this process while this one
+        computes the Q_eff sweep and draws the rest (the same PNGs, byte
+        for byte).  Default: 2 where that is safe and can help (Linux, this
+        process runs a single thread, two CPUs are available), else 1.
     """
+    if processes not in (None, 1, 2):
+        raise AnalysisError(f"processes must be 1 or 2, got {processes!r}")
+    writers = figure_writers(run, folder)
+    if processes is None:
+        processes = 2 if _can_fork() else 1
+    if processes == 1:
+        return {name: write() for name, write in writers.items()}
+    import matplotlib.backends.backend_agg  # noqa: F401 -- imported once, before the fork, not by each process
+    import matplotlib.figure  # noqa: F401
+
+    elsewhere = [n for n in ("modes", "poles", "response", "response_reference") if n in writers]
+    done = _written_in_fork({n: writers[n] for n in elsewhere},
+                            {n: w for n, w in writers.items() if n not in elsewhere})
+    return {name: done[name] for name in writers}
+
+
+def _can_fork() -> bool:
+    import multiprocessing
+    import threading
+
+    if not sys.platform.startswith("linux"):  # macOS: system libraries (Accelerate BLAS) are not fork-safe
+        return False
+    # a fork copies only the calling thread: with other threads running, a lock one of them holds stays held
+    return ("fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+            and len(os.sched_getaffinity(0)) >= 2)
+
+
+def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Callable[[], Path]]) -> dict[str, Path]:
+    """Call the writers ``there`` in a forked child and those ``here`` meanwhile; {name: path} of all."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("fork")
+    receive, send = ctx.Pipe(duplex=False)
+
+    def child() -> None:
+        try:
+            result = ("ok", {name: write() for name, write in there.items()})
+        except BaseException as exc:  # noqa: BLE001 -- every failure goes back to the parent
+            result = ("error", exc)
+        try:
+            send.send(result)
+        except Exception:  # an exception that does not pickle: send its text
+            send.send(("error", AnalysisError(f"drawing a figure failed: {result[1]!r}")))
+
+    proc = ctx.Process(target=child, name="febeam-figures", daemon=True)
+    proc.start()
+    send.close()  # the child holds the only writing end: its death ends receive.recv() with EOFError
+    status = None
+    try:
+        done = {name: write() for name, write in here.items()}
+        try:
+            status, value = receive.recv()
+        except EOFError:
+            status, value = "error", None
+    finally:
+        if status is None:  # this process failed: the child's figures are not wanted
+            proc.terminate()
+        proc.join()
+        receive.close()
+    if status == "error":
+        raise value or AnalysisError(f"the process drawing {', '.join(there)} ended without a result "
+                                     f"(exit code {proc.exitcode})")
+    return {**done, **value}
+
+
+def figure_writers(run, folder: str | os.PathLike) -> dict[str, Callable[[], Path]]:
+    """What :func:`run_figures` writes: {name: write}, where ``write()`` draws that figure, saves it into
+    ``folder`` and returns its path.  Nothing is drawn or computed before ``write()`` is called (the
+    closed-form sweep of ``qeff_vs_omega_i.png`` included)."""
     from .rerun_log import event_window
 
     folder = Path(folder)
-    out: dict[str, Path] = {}
-    curves = frf_curves(run)
-    fig = frf_plot(curves, omega_r=run.omega_r_star, record_length=run.duration)
-    fig.axes[0].set_title(f"{run.model_name}: amplitude–frequency response of z(t) for each ωi")
-    out["frf"] = save_figure(fig, folder / "frf.png")
-    qs = [(s.omega_i, s.q_eff) for s in run.simulations if s.q_eff is not None]
-    if run.omega_i_star > 0:
+    best, ref = run.target, run.reference
+    writers: dict[str, Callable[[], Path]] = {}
+
+    def frf() -> Path:
+        fig = frf_plot(frf_curves(run), omega_r=run.omega_r_star, record_length=run.duration)
+        fig.axes[0].set_title(f"{run.model_name}: amplitude–frequency response of z(t) for each ωi")
+        return save_figure(fig, folder / "frf.png")
+
+    def qeff() -> Path:
+        qs = [(s.omega_i, s.q_eff) for s in run.simulations if s.q_eff is not None]
         wi, q = qeff_curve(run)
-        sim = np.array(qs).T if qs else None
-        fig = qeff_omega_i_plot(wi, q, omega_i_star=run.omega_i_star, simulated=sim,
+        fig = qeff_omega_i_plot(wi, q, omega_i_star=run.omega_i_star, simulated=np.array(qs).T if qs else None,
                                 label=f"closed-form sweep: sine drive, T = {run.duration:g} s (eq. 3-3)",
                                 simulated_label=f"this run ({signal_kind(run.signal)}, FRF of z/f)")
         fig.axes[0].set_title(f"{run.model_name}: Q_eff of mode {run.target_mode} against ωi")
-        out["qeff"] = save_figure(fig, folder / "qeff_vs_omega_i.png")
-    out["modes"] = save_figure(mode_shapes_plot(run.system, run.modal, poles=run.poles), folder / "modes.png")
-    out["poles"] = save_figure(pole_map_plot(run.poles, highlight=run.target_mode), folder / "poles.png")
-    trs = traces(run)
-    window = event_window(trs)
-    tr = {t.omega_i: t for t in trs}
-    best = run.target
-    out["response"] = save_figure(response_plot(tr[best.omega_i], t_shown=window), folder / "response_optimal.png")
-    ref = run.reference
+        return save_figure(fig, folder / "qeff_vs_omega_i.png")
+
+    def response(sim, name: str):
+        def write() -> Path:
+            trs = traces(run)
+            tr = {t.omega_i: t for t in trs}
+            return save_figure(response_plot(tr[sim.omega_i], t_shown=event_window(trs)), folder / name)
+        return write
+
+    def envelope() -> Path:
+        # Fig. 3-3: the displacement at omega_i* and its envelope, with eq. 2-18 for the target mode alone.
+        kw = {}
+        if best.omega_i > 0:
+            env, x_max, t_max = _theory_envelope(run, best.t)
+            kw = dict(theory=(best.t, env), x_max_theory=x_max, t_max_theory=t_max,
+                      theory_label="eq. 2-18: F0 t e^(−ωi* t) / (2 m ωr*), sustained sine at ωr*, target mode alone")
+            sig = run.signal
+            if signal_kind(sig) == "burst" or not math.isclose(sig.omega0, run.omega_r_star, rel_tol=1e-3):
+                kw["note"] = (f"this run drives a {signal_kind(sig)} at ω0 = {sig.omega0:.5g} rad/s"
+                              + (f" ending at t = {sig.duration:.3g} s" if hasattr(sig, "duration") else "")
+                              + f", not the sustained sine at ωr* = {run.omega_r_star:.5g} rad/s of eq. 2-18")
+        fig = envelope_plot(best.t, best.x, t_max_shown=min(best.t[-1], 5.0 / max(best.omega_i, 1e-9)), **kw)
+        fig.axes[0].set_title(f"{run.model_name}: x(t) at {run.output.description} for ωi = {best.omega_i:.4g} rad/s")
+        return save_figure(fig, folder / "envelope.png")
+
+    writers["frf"] = frf
+    if run.omega_i_star > 0:
+        writers["qeff"] = qeff
+    writers["modes"] = lambda: save_figure(mode_shapes_plot(run.system, run.modal, poles=run.poles),
+                                           folder / "modes.png")
+    writers["poles"] = lambda: save_figure(pole_map_plot(run.poles, highlight=run.target_mode), folder / "poles.png")
+    writers["response"] = response(best, "response_optimal.png")
     if ref is not None and ref is not best:
-        out["response_reference"] = save_figure(response_plot(tr[ref.omega_i], t_shown=window),
-                                                folder / "response_omega_i_0.png")
-    # Fig. 3-3: the displacement at omega_i* and its envelope, with eq. 2-18 for the target mode alone.
-    kw = {}
-    if best.omega_i > 0:
-        env, x_max, t_max = _theory_envelope(run, best.t)
-        kw = dict(theory=(best.t, env), x_max_theory=x_max, t_max_theory=t_max,
-                  theory_label="eq. 2-18: F0 t e^(−ωi* t) / (2 m ωr*), sustained sine at ωr*, target mode alone")
-        sig = run.signal
-        if signal_kind(sig) == "burst" or not math.isclose(sig.omega0, run.omega_r_star, rel_tol=1e-3):
-            kw["note"] = (f"this run drives a {signal_kind(sig)} at ω0 = {sig.omega0:.5g} rad/s"
-                          + (f" ending at t = {sig.duration:.3g} s" if hasattr(sig, "duration") else "")
-                          + f", not the sustained sine at ωr* = {run.omega_r_star:.5g} rad/s of eq. 2-18")
-    fig = envelope_plot(best.t, best.x, t_max_shown=min(best.t[-1], 5.0 / max(best.omega_i, 1e-9)), **kw)
-    fig.axes[0].set_title(f"{run.model_name}: x(t) at {run.output.description} for ωi = {best.omega_i:.4g} rad/s")
-    out["envelope"] = save_figure(fig, folder / "envelope.png")
-    return out
+        writers["response_reference"] = response(ref, "response_omega_i_0.png")
+    writers["envelope"] = envelope
+    return writers
