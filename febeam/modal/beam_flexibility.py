@@ -36,8 +36,6 @@ a mesh of any other element, and :func:`accepts` tells callers (``modes``,
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import dataclasses
 
 import numpy as np
@@ -306,31 +304,6 @@ class BeamFlexibility:
         return self.project(self.T(np.concatenate([r, d])))
 
 
-BANDED_LIMIT = 16  # half-bandwidth up to which M is factorised in banded form
-
-
-def mass_solver(M) -> "Callable[[np.ndarray], np.ndarray]":
-    """A function ``v -> M^{-1} v`` for a sparse symmetric positive definite M.
-
-    A beam's mass matrix, DOFs numbered node by node, is banded (half-bandwidth
-    3, point masses on the diagonal): a banded Cholesky factorisation and its
-    solves are O(n) and several times faster than a general sparse LU.  Other
-    sparsity patterns fall back to SuperLU.
-    """
-    Mc = sp.coo_array(M)
-    bw = int(np.max(np.abs(Mc.row - Mc.col))) if Mc.nnz else 0
-    if bw <= BANDED_LIMIT:
-        n = M.shape[0]
-        ab = np.zeros((bw + 1, n))
-        upper = Mc.col >= Mc.row
-        r, c = Mc.row[upper], Mc.col[upper]
-        np.add.at(ab, (bw + r - c, c), Mc.data[upper])
-        factor = sla.cholesky_banded(ab, lower=False, check_finite=False)
-        return lambda v: sla.cho_solve_banded((factor, False), np.ravel(v), check_finite=False)
-    lu = spla.splu(sp.csc_array(M))
-    return lambda v: lu.solve(np.ravel(v))
-
-
 def lowest_modes(system: LinearSystem, k: int, tol: float = 0.0) -> tuple[np.ndarray, np.ndarray, int]:
     """The ``k`` lowest modes of a beam system, accurate at any mesh size.
 
@@ -362,19 +335,23 @@ def lowest_modes(system: LinearSystem, k: int, tol: float = 0.0) -> tuple[np.nda
     if k_el:
         n = system.n_dof
 
-        def apply(v: np.ndarray) -> np.ndarray:
+        def apply(b: np.ndarray) -> np.ndarray:
             nonlocal count
             count += 1
-            return M @ flex.solve(M @ np.ravel(v))
+            return flex.solve(np.ravel(b))
 
-        A = spla.LinearOperator((n, n), matvec=apply, dtype=float)
-        Minv = spla.LinearOperator((n, n), matvec=mass_solver(M), dtype=float)
+        # ARPACK's shift-invert mode at sigma = 0 with K^+ applied by the flexibility solver: it iterates
+        # on K^+ M in the M inner product and hands the solver M x, which it has formed anyway (one M
+        # product per step).  Mode 2 on M K^+ M with an M^-1 solve, the same operator, needed two more M
+        # products and a banded solve per step: 1.5x the time at 10^5 elements, with 10x the residual.
+        K_plus = spla.LinearOperator((n, n), matvec=apply, dtype=float)
         ncv = min(n - n_rig, max(2 * k_el + 1, 20))
         v0 = np.cos(np.arange(n) * 0.7) + 1.0  # deterministic start
         with blas_threads():  # Lanczos hands BLAS only n x ncv products: extra threads just spin
-            mu, vec = spla.eigsh(A, k=k_el, M=M, Minv=Minv, which="LA", tol=tol, ncv=ncv, v0=v0)
-        order = np.argsort(-mu)
-        mu, vec = mu[order], vec[:, order]
-        omegas.append(1.0 / np.sqrt(mu))
+            lam, vec = spla.eigsh(system.K, k=k_el, M=M, sigma=0.0, which="LM", OPinv=K_plus, tol=tol, ncv=ncv,
+                                  v0=v0)
+        order = np.argsort(lam)
+        lam, vec = lam[order], vec[:, order]
+        omegas.append(np.sqrt(lam))
         shapes.append(vec)
     return np.concatenate(omegas), np.column_stack(shapes), count
