@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import math
+import sys
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -95,18 +96,48 @@ def test_process_pool_equals_serial_bit_for_bit():
     _same(serial, pooled)
 
 
-@pytest.mark.slow  # a LocalCluster spawns and imports two workers: 10-40 s on the shared 2-core machine
-def test_dask_local_cluster_equals_serial_bit_for_bit():
-    distributed = pytest.importorskip("distributed")
-    params = {"E": [4.0e9, 4.5e9], "zeta": "spread"}
-    serial = study(MODEL, params, CHEAP + ("q_eff",), n=2, seed=11)
-    with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None) as c, \
-            distributed.Client(c) as client:
+@pytest.fixture(scope="module")
+def dask_cluster():
+    """A Dask LocalCluster of two worker processes, one thread each (Dask is a test dependency).
+
+    The workers are forked on Linux: spawned ones (Dask's default, and what ``dask worker`` starts)
+    import Dask, SciPy and febeam afresh, 5 s of CPU that a loaded 2-core machine stretches to 20-30 s;
+    the tasks still travel to them pickled, over TCP, as on a cluster.
+    """
+    import dask
+    import distributed
+
+    method = "fork" if sys.platform == "linux" else "spawn"
+    with dask.config.set({"distributed.worker.multiprocessing-method": method}):
+        with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                      dashboard_address=None) as cluster:
+            yield cluster
+
+
+DASK_PARAMS = {"E": [4.0e9, 4.5e9], "zeta": "spread"}
+
+
+def test_dask_local_cluster_equals_serial_bit_for_bit(dask_cluster):
+    import distributed
+
+    serial = study(MODEL, DASK_PARAMS, CHEAP + ("q_eff",), n=2, seed=11)
+    with distributed.Client(dask_cluster) as client:
+        assert len(client.scheduler_info()["workers"]) == 2
         done = []
-        on_dask = study(MODEL, params, CHEAP + ("q_eff",), n=2, seed=11, executor=client.get_executor(),
+        on_dask = study(MODEL, DASK_PARAMS, CHEAP + ("q_eff",), n=2, seed=11, executor=client.get_executor(),
                         progress=lambda k, n: done.append((k, n)))
     _same(serial, on_dask)
     assert done[-1] == (4, 4) and len(done) == 4
+
+
+def test_cli_runs_the_cases_on_a_scheduler(dask_cluster, tmp_path, capsys):
+    serial = study(MODEL, DASK_PARAMS, CHEAP, n=2, seed=5)
+    out = tmp_path / "dask.csv"
+    code = main(["study", MODEL, "--grid", "E=4e9,4.5e9", "--mc", "zeta=spread", "--n", "2", "--seed", "5",
+                 "--outputs", ",".join(CHEAP), "--scheduler", dask_cluster.scheduler_address, "--out", str(out)])
+    assert code == 0
+    assert f"4 cases on {dask_cluster.scheduler_address}" in capsys.readouterr().out
+    assert out.read_text() == serial.csv_text()  # floats written with repr: equal text is equal bits
 
 
 def test_table_reads_back_bit_for_bit(tmp_path):

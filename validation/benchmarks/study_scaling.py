@@ -3,9 +3,11 @@
 Run ``python validation/benchmarks/study_scaling.py [--quick] [--cases N] [--outputs A,B]``.  The same
 Monte Carlo study of ``models/acrylic.toml`` (zeta from its measured spread, E on a grid; outputs from
 the closed-form sweep) runs in a ProcessPoolExecutor with 1 and with 2 workers, so both pay the same
-process overhead, and, when Dask is installed, on LocalClusters of 1 and 2 workers.  Printed: wall
-times, the speed-up of 2 workers against 1, and the load average (the machine's other work shares
-the cores).  The tables of every run are checked to be equal bit for bit.
+process overhead, and, when Dask is installed, on LocalClusters of 1 and 2 spawned worker processes
+(as ``dask worker`` starts them; each has imported febeam before the clock starts), and once in this
+process.  Printed: wall times, the speed-up of 2 workers against 1, and the load average (the
+machine's other work shares the cores).  The tables of every run, the serial one included, are checked
+to be equal bit for bit (exit status 1 if not).
 """
 
 from __future__ import annotations
@@ -32,6 +34,11 @@ def _timed(executor, n: int, outputs) -> tuple[float, object]:
     return time.perf_counter() - t0, res
 
 
+def _warm() -> None:
+    """Import what a case needs (run on each Dask worker before the clock starts)."""
+    study(MODEL, {}, ("omega_n",), progress=False)
+
+
 def _same(a, b) -> bool:
     return all(a.table[k].tobytes() == b.table[k].tobytes() if a.table[k].dtype != object
                else list(a.table[k]) == list(b.table[k]) for k in a.columns)
@@ -40,21 +47,24 @@ def _same(a, b) -> bool:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="a small study (CI)")
-    p.add_argument("--cases", type=int, help="Monte Carlo draws per E value (3 E values; default 40, --quick 6)")
+    p.add_argument("--cases", type=int, help="Monte Carlo draws per E value (3 E values; default 40, --quick 2)")
     p.add_argument("--outputs", default="omega_n,mode_zeta,omega_i_star,q_eff,q_eff_0")
     p.add_argument("--no-dask", action="store_true", help="skip the Dask LocalCluster runs")
     a = p.parse_args(argv)
-    n = a.cases or (6 if a.quick else 40)
+    n = a.cases or (2 if a.quick else 40)
     outputs = tuple(a.outputs.split(","))
     print(f"study of {3 * n} cases ({', '.join(outputs)}); load average {os.getloadavg()[0]:.2f} "
           f"on {os.cpu_count()} cores")
     times, tables = {}, {}
-    _, tables["serial"] = _timed(None, 1, outputs)  # warm the file cache and this process's imports
+    _timed(None, 1, outputs)  # warm the file cache and this process's imports
+    times["serial"], tables["serial"] = _timed(None, n, outputs)
+    print(f"in this process: {times['serial']:.2f} s", flush=True)
     for workers in (1, 2):
         with ProcessPoolExecutor(workers) as ex:
             ex.submit(int, 0).result()  # start the pool before the clock
             times[f"pool-{workers}"], tables[f"pool-{workers}"] = _timed(ex, n, outputs)
-        print(f"ProcessPoolExecutor({workers}): {times[f'pool-{workers}']:.2f} s", flush=True)
+        print(f"ProcessPoolExecutor({workers}): {times[f'pool-{workers}']:.2f} s; load {os.getloadavg()[0]:.2f}",
+              flush=True)
     if not a.no_dask:
         try:
             import distributed
@@ -64,13 +74,15 @@ def main(argv=None) -> int:
             for workers in (1, 2):
                 with distributed.LocalCluster(n_workers=workers, processes=True, threads_per_worker=1,
                                               dashboard_address=None) as cluster, distributed.Client(cluster) as c:
+                    c.run(_warm)
                     times[f"dask-{workers}"], tables[f"dask-{workers}"] = _timed(c.get_executor(), n, outputs)
-                print(f"Dask LocalCluster({workers} workers): {times[f'dask-{workers}']:.2f} s", flush=True)
+                print(f"Dask LocalCluster({workers} workers): {times[f'dask-{workers}']:.2f} s; "
+                      f"load {os.getloadavg()[0]:.2f}", flush=True)
     for kind in ("pool", "dask"):
         if f"{kind}-2" in times:
             print(f"speed-up of 2 workers against 1 ({kind}): {times[f'{kind}-1'] / times[f'{kind}-2']:.2f}x")
-    runs = [k for k in tables if k != "serial"]
-    same = all(_same(tables[runs[0]], tables[k]) for k in runs[1:])
+    runs = list(tables)
+    same = all(_same(tables["serial"], tables[k]) for k in runs[1:])
     print(f"tables equal bit for bit across {', '.join(runs)}: {same}; load average now {os.getloadavg()[0]:.2f}")
     return 0 if same else 1
 
