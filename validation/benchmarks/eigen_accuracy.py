@@ -15,11 +15,14 @@ E 68 GPa, rho 2700 kg/m^3) and meshes of 10 ... 10^5 elements it measures
   errors on the 10/20/40-element meshes (where round-off is negligible), so that
   the target reads "within 1e-8 of the analytic value or of the discretisation
   error, whichever is larger";
-* wall times (median of several runs) for 10 modes, and for ``poles()`` of the
-  Rayleigh-damped 10^5-element cantilever (target < 3 s);
-* the effect of febeam's BLAS thread cap (:mod:`febeam.threads`): ``modes()``,
-  ``poles()`` and 200 Newmark steps timed with the default ``FEBEAM_BLAS_THREADS=auto`` and with ``off``
-  (OpenBLAS's own thread count), alternating in the same run, with the load average.
+* wall times (median of several runs, each on a fresh copy of the system: ``modes()`` keeps the
+  result of a system object) for 10 modes, and wall and CPU time for ``poles()`` of the
+  Rayleigh-damped 10^5-element cantilever (target < 3 s wall), with the load average;
+* where that time goes (assembly, the Rayleigh C, the digest of K that gives the beam solver its
+  authority, the flexibility Lanczos, ``modes()``, ``poles()``) and the effect of febeam's BLAS thread
+  cap (:mod:`febeam.threads`) on each and on 200 Newmark steps: wall and CPU time with the default
+  ``FEBEAM_BLAS_THREADS=auto`` and with ``off`` (OpenBLAS's own thread count), alternating in the same
+  run, with the load average.
 
 Writes ``validation/out/eigen_accuracy.png`` (error and time against n, log-log)
 and ``validation/out/eigen_accuracy.md``; prints the table and the time ratios.
@@ -61,12 +64,29 @@ def exact_omega() -> np.ndarray:
     return np.array([beam.analytic_frequency(x) for x in BETA_L])
 
 
-def _median_time(fn, repeats: int):
-    times, out = [], None
+def _fresh(system):
+    """An equal copy of ``system`` that febeam has not solved yet.
+
+    ``modes()`` keeps the result of each system object (systems are immutable): timing a second call on the
+    same object would time that look-up.  The copy is made outside the clock.
+    """
+    return system.replace()
+
+
+def _median_time(fn, repeats: int, system=None, cpu: bool = False):
+    """Median wall time of ``fn()`` (``fn(copy)`` with a fresh copy of ``system`` per run) and its last result.
+
+    With ``cpu``: the median (wall, CPU) times of this process.
+    """
+    times, cpus, out = [], [], None
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
+        args = () if system is None else (_fresh(system),)
+        c0, t0 = time.process_time(), time.perf_counter()
+        out = fn(*args)
         times.append(time.perf_counter() - t0)
+        cpus.append(time.process_time() - c0)
+    if cpu:
+        return (statistics.median(times), statistics.median(cpus)), out
     return statistics.median(times), out
 
 
@@ -88,7 +108,7 @@ def _textbook(system):
 
 def _shift_invert_child(n: int, repeats: int, queue) -> None:
     system = aluminium(n).system()
-    t, res = _median_time(lambda: modes(system, 10, method="shift-invert"), repeats)
+    t, res = _median_time(lambda s: modes(s, 10, method="shift-invert"), repeats, system)
     queue.put((t, res.omega[:4], res.n_iter))
 
 
@@ -127,22 +147,24 @@ def blas_default_threads() -> int:
 
 
 def thread_effect(cases, repeats: int):
-    """Median wall times with the thread cap (``auto``) and without (``off``), runs interleaved.
+    """Median wall and CPU times with the thread cap (``auto``) and without (``off``), runs interleaved.
 
-    ``cases`` is a list of ``(label, fn)``; returns rows ``(label, t_auto, t_off, load_before, load_after)``.
+    ``cases`` is a list of ``(label, system, fn)``: ``fn(copy)`` runs on a fresh copy of ``system`` each
+    time (``fn()`` when ``system`` is None).  Returns rows ``(label, (wall, cpu) capped, (wall, cpu)
+    uncapped, load_before, load_after)``.
     """
     rows = []
-    for label, fn in cases:
-        fn()  # warm-up (imports, first-call costs)
+    for label, system, fn in cases:
+        _median_time(fn, 1, system)  # warm-up (imports, first-call costs)
         load0 = os.getloadavg()[0]
         auto, off = [], []
         for _ in range(repeats):
             for setting, acc in (("auto", auto), ("off", off)):
-                t0 = time.perf_counter()
-                _with_threads(setting, fn)
-                acc.append(time.perf_counter() - t0)
-        rows.append((label, statistics.median(auto), statistics.median(off), load0, os.getloadavg()[0]))
-        print(f"  threads: {label}: capped {rows[-1][1]:.3g} s, uncapped {rows[-1][2]:.3g} s", flush=True)
+                acc.append(_with_threads(setting, lambda: _median_time(fn, 1, system, cpu=True)[0]))
+        med = [tuple(statistics.median(x[k] for x in acc) for k in (0, 1)) for acc in (auto, off)]
+        rows.append((label, med[0], med[1], load0, os.getloadavg()[0]))
+        print(f"  threads: {label}: capped {med[0][0]:.3g} s (CPU {med[0][1]:.3g} s), uncapped {med[1][0]:.3g} s "
+              f"(CPU {med[1][1]:.3g} s)", flush=True)
     return rows
 
 
@@ -163,7 +185,7 @@ def run(meshes, quick: bool, limit: float, poles_n: int):
     for n in meshes:
         system = aluminium(n).system()
         reps = _repeats(n, quick)
-        t_def, (w_def, method) = _median_time(lambda: _default(system), reps)
+        t_def, (w_def, method) = _median_time(_default, reps, system)
         t_tb, w_tb = _median_time(lambda: _textbook(system), reps)
         si = plain_shift_invert(n, reps, limit) if limit > 0 else None
         rows.append(
@@ -188,21 +210,32 @@ def run(meshes, quick: bool, limit: float, poles_n: int):
         r["bound"] = np.maximum(TARGET, 1.5 * r["disc"])  # 1.5: the fitted law is an estimate
         r["ok"] = bool(np.all(np.abs(r["err_default"]) <= r["bound"]))
     # poles of the Rayleigh-damped cantilever
-    damped = aluminium(poles_n).system().with_rayleigh(0.5, 1e-7)
-    t_poles, pr = _median_time(lambda: poles(damped, 10), 3)
+    base = aluminium(poles_n).system()
+    damped = base.with_rayleigh(0.5, 1e-7)
+    load0 = os.getloadavg()[0]
+    (t_poles, c_poles), pr = _median_time(lambda s: poles(s, 10), 3, damped, cpu=True)
+    pole_info = (poles_n, t_poles, c_poles, pr, load0, os.getloadavg()[0])
     modes_n = 3000 if quick else 10_000
-    modes_system = aluminium(modes_n).system()
     from febeam.excitation.signals import ToneBurst
+    from febeam.modal.beam_flexibility import accepts, lowest_modes
     from febeam.transient import PointForce, simulate, time_grid
 
     steps = time_grid(200e-5, 1e-5)
     burst = PointForce(ToneBurst(1.0, 565.0, 48, 1.9), at="tip")
-    newmark_system = modes_system.with_rayleigh(0.5, 1e-7)
-    threads = thread_effect([(f"modes(10), {modes_n} elements", lambda: modes(modes_system, 10)),
-                             (f"poles(10), {poles_n} elements", lambda: poles(damped, 10)),
-                             (f"Newmark, 200 steps, {modes_n} elements",
-                              lambda: simulate(newmark_system, burst, steps, method="newmark"))], 3 if quick else 5)
-    return rows, (p, c), (poles_n, t_poles, pr), threads
+    newmark_system = aluminium(modes_n).system().with_rayleigh(0.5, 1e-7)
+    # where the time of poles() goes at poles_n elements, stage by stage, with and without the cap
+    stages = [(f"assembly, Beam.system(), {poles_n} elements", None, lambda: aluminium(poles_n).system()),
+              ("Rayleigh C = alpha M + beta K", base, lambda s: s.with_rayleigh(0.5, 1e-7)),
+              ("accepts(): digest of K (is it the mesh's own?)", damped, accepts),
+              ("flexibility Lanczos, lowest_modes(10)", damped, lambda s: lowest_modes(s, 10)),
+              ("modes(10) (Lanczos, 2 digests, normalisation)", damped, lambda s: modes(s, 10)),
+              ("poles(10) (modes, then the proportional poles)", damped, lambda s: poles(s, 10)),
+              (f"Newmark, 200 steps, {modes_n} elements", newmark_system,
+               lambda s: simulate(s, burst, steps, method="newmark"))]
+    if quick:  # the stages whose cost does not show in the others
+        stages = [stages[k] for k in (0, 3, 5, 6)]
+    threads = thread_effect(stages, 3 if quick else 5)
+    return rows, (p, c), pole_info, threads
 
 
 def _fmt(x):
@@ -211,7 +244,7 @@ def _fmt(x):
 
 def report(rows, law, pole_info, limit, threads=()) -> str:
     p, c = law
-    poles_n, t_poles, pr = pole_info
+    poles_n, t_poles, c_poles, pr, load0, load1 = pole_info
     lines = [
         "# Eigen-accuracy benchmark (issue 2, item 11)",
         "",
@@ -242,17 +275,20 @@ def report(rows, law, pole_info, limit, threads=()) -> str:
         f"(worst |error| / bound = {worst:.2g}).",
         "",
         f"`poles()` of the Rayleigh-damped (alpha 0.5 1/s, beta 1e-7 s) {poles_n}-element cantilever, 10 poles: "
-        f"**{t_poles:.2f} s** (median of 3; target < 3 s), method {pr.method!r}; "
-        f"omega_1* = {pr.omega_r[0]:.4f} + {pr.omega_i[0]:.4f}i rad/s.",
+        f"**{t_poles:.2f} s** (median of 3; target < 3 s; CPU {c_poles:.2f} s, load average {load0:.2f} before, "
+        f"{load1:.2f} after), method {pr.method!r}; omega_1* = {pr.omega_r[0]:.4f} + {pr.omega_i[0]:.4f}i rad/s.",
+        "On a shared machine a one-thread solve gets about cores / load of a core: wall ~ CPU x max(1, load / cores).",
         "",
         f"BLAS threads (febeam.threads): outside febeam's hot paths {blas_default_threads()}; inside them, with "
-        f"`{THREADS_ENV}=auto` (the default), {thread_limit()} for Lanczos and sparse factors. Median wall time, runs "
-        "with and without the cap interleaved:",
+        f"`{THREADS_ENV}=auto` (the default), {thread_limit()} for Lanczos and sparse factors. Median wall and CPU "
+        "time, runs with and without the cap interleaved, each on a fresh copy of the system (febeam keeps the "
+        "modes of a system object it has solved):",
         "",
-        "| call | capped (auto) [s] | uncapped (off) [s] | uncapped / capped | load avg before, after |",
-        "|---|---:|---:|---:|---:|",
-        *[f"| {label} | {ta:.3g} | {to:.3g} | **{to / ta:.2f}** | {l0:.2f}, {l1:.2f} |"
-          for label, ta, to, l0, l1 in threads],
+        "| call | capped (auto) wall [s] | CPU [s] | uncapped (off) wall [s] | CPU [s] | uncapped / capped (wall) "
+        "| load avg before, after |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+        *[f"| {label} | {ta[0]:.3g} | {ta[1]:.3g} | {to[0]:.3g} | {to[1]:.3g} | **{to[0] / ta[0]:.2f}** | "
+          f"{l0:.2f}, {l1:.2f} |" for label, ta, to, l0, l1 in threads],
         "",
         "`—` / `> limit`: the plain shift-invert solve did not finish within the time limit "
         "(its Lanczos iteration stalls once the factorisation of K is inaccurate).",
