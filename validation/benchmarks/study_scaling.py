@@ -34,9 +34,9 @@ def _timed(executor, n: int, outputs) -> tuple[float, object]:
     return time.perf_counter() - t0, res
 
 
-def _warm() -> None:
-    """Import what a case needs (run on each Dask worker before the clock starts)."""
-    study(MODEL, {}, ("omega_n",), progress=False)
+def _warm(outputs) -> None:
+    """Run one case, importing what the cases need (on each Dask worker, before the clock starts)."""
+    study(MODEL, {}, outputs, progress=False)
 
 
 def _same(a, b) -> bool:
@@ -74,7 +74,7 @@ def main(argv=None) -> int:
             for workers in (1, 2):
                 with distributed.LocalCluster(n_workers=workers, processes=True, threads_per_worker=1,
                                               dashboard_address=None) as cluster, distributed.Client(cluster) as c:
-                    c.run(_warm)
+                    c.run(_warm, outputs)
                     times[f"dask-{workers}"], tables[f"dask-{workers}"] = _timed(c.get_executor(), n, outputs)
                 print(f"Dask LocalCluster({workers} workers): {times[f'dask-{workers}']:.2f} s; "
                       f"load {os.getloadavg()[0]:.2f}", flush=True)
