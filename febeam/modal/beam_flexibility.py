@@ -21,9 +21,10 @@ rigid DOFs by cumulative sums (``u = T z``): the beam is integrated from its
 left end like a chain.  A static solve ``K u = b`` becomes ``T^T b``
 (reverse cumulative sums), a 2x2 solve per element, a dense solve of at most
 4 unknowns for the right end's support reactions, and ``T z`` — O(n)
-operations, each well conditioned.  Lanczos (ARPACK, generalised mode 2) on
-the flexibility operator ``M K^+ M`` then yields ``1/omega^2`` for the
-lowest modes to nearly machine precision, independently of the mesh size.
+operations, each well conditioned.  Lanczos (ARPACK's shift-invert mode at
+sigma = 0, in the M inner product) on the flexibility operator ``K^+ M`` then
+yields ``1/omega^2`` for the lowest modes to nearly machine precision,
+independently of the mesh size.
 
 Rigid-body modes (free or sliding ends) are found exactly from the
 kinematics and deflated by an M-orthogonal projection.
