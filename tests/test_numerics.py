@@ -195,7 +195,10 @@ def test_whole_steps():
 
 def test_simulate_and_spectral_share_the_grid_check():
     from febeam.frequency.spectral import grid_spacing
-    from febeam.transient.simulate import _check_grid
+    from febeam.numerics.timegrid import as_grid
+
+    def _check_grid(t):  # what simulate does with an array grid
+        return np.asarray(as_grid(t))
 
     t = np.linspace(0.0, 1.0, 101)
     assert np.array_equal(_check_grid(t), t[0] + uniform_spacing(t)[1] * np.arange(101))

@@ -61,6 +61,9 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, help="record length [s]")
     parser.add_argument("--dt", type=float, help="time step [s]")
     parser.add_argument("--method", choices=tuple(METHODS), default="exact", help="integrator (default exact)")
+    parser.add_argument("--decimate", type=positive_int, default=1, metavar="K",
+                        help="write every K-th sample only (the integration still steps at --dt; with the exact "
+                        "method the returned samples are those of the full run and only they are held in memory)")
     parser.add_argument("--out", metavar="PATH", help="write the time series to PATH (.npz or .csv)")
     parser.add_argument("--rerun", metavar="PATH", help="write a Rerun recording (.rrd) of x, z, F, f at the first "
                         "output point and the animated structure")
@@ -131,19 +134,20 @@ def run(args: argparse.Namespace) -> int:
     check_suffix("--xdmf", args.xdmf, (".xdmf",))
     if args.xdmf and model.system.mesh is None:
         raise ModelError(f"--xdmf needs a beam model (a deflection along a mesh); {model.name!r} is a lumped system")
-    t = time_grid(duration, dt)
-    check_sampling(float(t[1] - t[0]), float(omega0), dt_name="--dt" if args.dt is not None else "dt",
+    t = time_grid(duration, dt, lazy=True)  # simulate holds the returned samples only (exact method)
+    check_sampling(t.dt, float(omega0), dt_name="--dt" if args.dt is not None else "dt",
                    omega_name="--omega0" if args.omega0 is not None else "omega0")
-    if args.xdmf and len(t) * model.system.n_dof > FIELD_LIMIT:
-        raise ModelError(f"--xdmf needs the displacement field, {len(t)} x {model.system.n_dof} values (at most "
-                         f"{FIELD_LIMIT}); shorten --duration or raise --dt")
-    animate = bool(args.rerun) and len(t) * model.system.n_dof <= FIELD_LIMIT
+    n_out = (len(t) - 1) // args.decimate + 1  # returned samples
+    if args.xdmf and n_out * model.system.n_dof > FIELD_LIMIT:
+        raise ModelError(f"--xdmf needs the displacement field, {n_out} x {model.system.n_dof} values (at most "
+                         f"{FIELD_LIMIT}); shorten --duration or raise --dt or --decimate")
+    animate = bool(args.rerun) and n_out * model.system.n_dof <= FIELD_LIMIT
     if args.rerun and not animate:
-        print(f"note: no animation in the recording: the displacement field would hold {len(t)} x "
-              f"{model.system.n_dof} values (at most {FIELD_LIMIT}); shorten --duration or raise --dt",
+        print(f"note: no animation in the recording: the displacement field would hold {n_out} x "
+              f"{model.system.n_dof} values (at most {FIELD_LIMIT}); shorten --duration or raise --dt or --decimate",
               file=sys.stderr)
     reuse = bool(args.rerun) and args.quantity == "displacement" and omega_i == 0.0
-    res = simulate(model.system, load_, t, method=args.method, outputs=outputs,
+    res = simulate(model.system, load_, t, method=args.method, outputs=outputs, decimate=args.decimate,
                    field=(animate and reuse) or bool(args.xdmf), progress=f"simulate {model.name}")
     written = (args.out, args.rerun, args.xdmf, args.xdmf and str(Path(args.xdmf).with_suffix(".h5")))
     with published_or_none(written):  # a failure after the first file leaves none of them
@@ -156,6 +160,8 @@ def _write_and_report(args, model, res, t, sig, load_, excitation, signal, omega
     meta = {"model": model.name, "excitation": excitation, "signal": signal, "omega0": float(omega0),
             "omega_i": float(omega_i), "cycles": int(cycles), "amplitude": float(amplitude),
             "method": res.method, "dt": float(res.dt), "duration": float(t[-1])}
+    if args.decimate > 1:
+        meta["decimate"] = int(args.decimate)  # dt is the spacing of the written samples: decimate x --dt
     if args.out:
         units = {"load": "m/s^2" if excitation == "base" else "N",
                  **{name: QUANTITY_UNITS[args.quantity] for name in res.outputs}}
@@ -178,7 +184,7 @@ def _write_and_report(args, model, res, t, sig, load_, excitation, signal, omega
     if args.json:
         print_json(summary)
     else:
-        print(f"{model.name}: {sig!r} ({excitation}), {len(t)} samples at dt = {res.dt:g} s, method {res.method}")
+        print(f"{model.name}: {sig!r} ({excitation}), {len(res.t)} samples at dt = {res.dt:g} s, method {res.method}")
         for name, s in res.summary().items():
             print(f"  {name}: peak {s['peak']:.6g} at t = {s['t_peak']:.6g} s")
         if args.out:
@@ -203,7 +209,7 @@ def record(args: argparse.Namespace, system, load_, t, output: Output, omega_i: 
 
     if res is None:
         res = simulate(system, load_, t, method=args.method, outputs=[output], field=animate, shift=omega_i,
-                       progress="simulate (recording)")
+                       decimate=args.decimate, progress="simulate (recording)")
     return record_transient(res, args.rerun, system=system if animate else None, output=next(iter(res.outputs)),
                             omega_i=omega_i, spawn=args.spawn, load_unit=load_unit)
 

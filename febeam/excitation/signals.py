@@ -32,7 +32,8 @@ import numpy as np
 
 from .. import _checks
 from ..errors import AnalysisError, ModelError
-from ..numerics.exponential import exp_scaled
+from ..numerics.exponential import exp_on_grid, exp_scaled
+from ..numerics.timegrid import UniformGrid
 from ..numerics.phi import phi1, phi2
 
 __all__ = [
@@ -118,6 +119,40 @@ class Signal:
 
     def _sample(self, t: np.ndarray) -> np.ndarray:
         return sum((p.value(t) for p in self.pieces), np.zeros(t.shape))
+
+    def on_grid(self, grid: UniformGrid, lo: int = 0, hi: int | None = None, step: int = 1) -> np.ndarray:
+        """The signal at the samples ``lo, lo + step, ... < hi`` of a uniform grid: ``self(grid.times(lo, hi, step))``.
+
+        Closed forms are evaluated window by window on the samples inside it
+        (:func:`~febeam.numerics.exponential.exp_on_grid`, ~15x faster; it agrees with sampling the
+        times to the round-off of the phase, eps |s t|); other signals are sampled at the times.
+
+        Parameters
+        ----------
+        grid : UniformGrid
+            The grid.
+        lo, hi, step : int
+            Sample range and stride (default: every sample).
+
+        Returns
+        -------
+        ndarray, shape (len(range(lo, hi, step)),)
+        """
+        pieces = self.pieces
+        hi = grid.n if hi is None else hi
+        if pieces is None:
+            return self(grid.times(lo, hi, step))
+        out = np.zeros(len(range(lo, hi, step)))
+        for p in pieces:
+            j0 = grid.count_before(p.start, "left", lo, hi, step)  # first sample at or after the start
+            j1 = grid.count_before(p.stop, "left", lo, hi, step)  # first at or after the stop
+            if j1 > j0:  # Re sum_k A_k e^{s_k t}, term by term (elementwise: a sample's value whatever the range)
+                E = exp_on_grid(p.s, grid.t0, grid.dt, lo + step * j0, lo + step * j1, step)
+                for a, e in zip(p.amp, E):
+                    out[j0:j1] += a.real * e.real - a.imag * e.imag
+        if not np.isfinite(out).all():
+            return self(grid.times(lo, hi, step))  # raises the overflow error, naming the time
+        return out
 
     @property
     def pieces(self) -> tuple[Piece, ...] | None:

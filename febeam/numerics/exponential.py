@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import AnalysisError
 
-__all__ = ["EXP_LIMIT", "UNDERFLOW_RATIO", "exp_scaled", "underflow_time"]
+__all__ = ["EXP_LIMIT", "UNDERFLOW_RATIO", "exp_on_grid", "exp_scaled", "underflow_time"]
 
 #: Largest exponent accepted by :func:`exp_scaled`: e^700 = 1.0e304, a margin of 4 decades below the
 #: largest double (e^709.78) for the factor the exponential multiplies.
@@ -133,3 +133,54 @@ def underflow_time(t: Any, omega: float, *, sign: int = -1, origin: float = 0.0)
         return None
     t_u = origin + math.log(UNDERFLOW_RATIO) / rate
     return t_u if t_u < float(np.max(t)) else None
+
+
+#: Samples per row of :func:`exp_on_grid`'s decomposition n = GRID_ROW q + i.
+GRID_ROW = 256
+#: Samples formed per pass of :func:`exp_on_grid` (its index arrays are a fixed working set).
+GRID_CHUNK = 1 << 16
+
+
+def exp_on_grid(s: Any, t0: float, dt: float, lo: int, hi: int, step: int = 1) -> np.ndarray:
+    r""":math:`e^{s_k (t_0 + n\,\Delta t)}` for the samples ``n = lo, lo + step, ... < hi`` of a uniform grid.
+
+    Parameters
+    ----------
+    s : array_like, complex, shape (n_s,)
+        Exponents [1/s].
+    t0, dt : float
+        First time [s] and step [s] of the grid.
+    lo, hi, step : int
+        Sample range and stride.
+
+    Returns
+    -------
+    ndarray, complex, shape (n_s, len(range(lo, hi, step)))
+
+    Notes
+    -----
+    With :math:`n = 256 q + i`, :math:`0 \le i < 256`,
+    :math:`e^{s t_n} = e^{s (t_0 + 256 q \Delta t)}\, e^{s i \Delta t}`: two exponentials evaluated
+    directly and one product (a few ulp of the result, besides the round-off eps |s t| of the phase
+    that sampling the times carries too; no accumulation), ~30 times fewer complex exponentials
+    than sample by sample.  The factors depend on n only, so a sample has the same value whatever
+    the range and stride it is asked with.  Overflows to inf where :math:`e^{s t}` does.
+    """
+    s = np.atleast_1d(np.asarray(s, dtype=complex))
+    n = len(range(lo, hi, step))
+    out = np.empty((s.size, n), dtype=complex)
+    if n <= 0:
+        return out
+    with np.errstate(over="ignore", invalid="ignore"):
+        table = np.exp(np.multiply.outer(s, dt * np.arange(GRID_ROW)))  # (n_s, GRID_ROW)
+        if step == 1:  # whole rows: one broadcast product, then the range
+            q0, q1 = lo // GRID_ROW, (hi - 1) // GRID_ROW + 1
+            first = np.exp(np.multiply.outer(s, t0 + dt * (GRID_ROW * np.arange(q0, q1))))
+            full = (first[:, :, None] * table[:, None, :]).reshape(s.size, -1)
+            return full[:, lo - GRID_ROW * q0 : hi - GRID_ROW * q0]
+        for j in range(0, n, GRID_CHUNK):
+            q, i = np.divmod(lo + step * np.arange(j, min(j + GRID_CHUNK, n)), GRID_ROW)
+            rows = np.arange(q[0], q[-1] + 1)
+            first = np.exp(np.multiply.outer(s, t0 + dt * (GRID_ROW * rows)))  # (n_s, rows)
+            np.multiply(first[:, q - q[0]], table[:, i], out=out[:, j : j + len(q)])
+    return out

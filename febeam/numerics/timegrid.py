@@ -15,6 +15,8 @@ themselves, :data:`ROUNDOFF` times the largest |t|.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -22,8 +24,8 @@ import numpy as np
 from .. import _checks
 from ..errors import AnalysisError
 
-__all__ = ["GRID_TOL", "RECORD_TOL", "ROUNDOFF", "SAMPLES_PER_PERIOD", "check_sampling", "uniform_spacing",
-           "whole_steps"]
+__all__ = ["GRID_TOL", "RECORD_TOL", "ROUNDOFF", "SAMPLES_PER_PERIOD", "UniformGrid", "as_grid", "check_sampling",
+           "uniform_spacing", "whole_steps"]
 
 #: Largest deviation of a sample time from the uniform grid, in units of dt, for grids built by arithmetic.
 GRID_TOL = 1e-9
@@ -75,22 +77,137 @@ def uniform_spacing(t: Any, *, tol: float = GRID_TOL, name: str = "t",
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2:
         raise AnalysisError(f"{name} must be a 1-D array of at least 2 sample times, got shape {t.shape}")
-    if not np.all(np.isfinite(t)):
+    if not all(np.isfinite(t[lo : lo + CHECK_CHUNK]).all() for lo in range(0, t.size, CHECK_CHUNK)):
         raise AnalysisError(f"{name} must be finite, got NaN or inf sample times")
     n = t.size
     dt = (t[-1] - t[0]) / (n - 1)
     if not dt > 0:
         raise AnalysisError(f"{name} must be increasing, got {name}[0] = {t[0]!r} and {name}[-1] = {t[-1]!r}")
-    dev = np.abs(t - (t[0] + dt * np.arange(n)))
-    worst = int(np.argmax(dev))
-    if dev[worst] > tol * dt + ROUNDOFF * max(abs(t[0]), abs(t[-1])):
-        steps = np.diff(t)
+    worst, dev = _worst_deviation(t, dt)
+    if dev > tol * dt + ROUNDOFF * max(abs(t[0]), abs(t[-1])):
+        lo, hi = _step_range(t)
         raise AnalysisError(
-            f"{name} must be uniformly sampled: steps range from {steps.min():.6g} to {steps.max():.6g} s "
-            f"(sample {worst} at {name} = {t[worst]:.6g} s is {dev[worst] / dt:.3g} dt off the uniform grid, "
+            f"{name} must be uniformly sampled: steps range from {lo:.6g} to {hi:.6g} s "
+            f"(sample {worst} at {name} = {t[worst]:.6g} s is {dev / dt:.3g} dt off the uniform grid, "
             f"at most {tol:.3g} dt allowed); {hint}"
         )
     return float(t[0]), float(dt), n
+
+
+#: Samples of ``t`` inspected at a time by the grid checks (a fixed working set on any record length).
+CHECK_CHUNK = 1 << 18
+
+
+def _worst_deviation(t: np.ndarray, dt: float) -> tuple[int, float]:
+    """Index and size [s] of the largest ``|t_k - (t_0 + k dt)|``, in chunks of :data:`CHECK_CHUNK` samples."""
+    worst, dev = 0, 0.0
+    for lo in range(0, t.size, CHECK_CHUNK):
+        d = np.abs(t[lo : lo + CHECK_CHUNK] - (t[0] + dt * np.arange(lo, min(lo + CHECK_CHUNK, t.size))))
+        k = int(np.argmax(d))
+        if d[k] > dev:
+            worst, dev = lo + k, float(d[k])
+    return worst, dev
+
+
+def _step_range(t: np.ndarray) -> tuple[float, float]:
+    """Smallest and largest step of ``t`` [s], in chunks."""
+    lo, hi = np.inf, -np.inf
+    for a in range(0, t.size - 1, CHECK_CHUNK):
+        s = np.diff(t[a : a + CHECK_CHUNK + 1])
+        lo, hi = min(lo, float(s.min())), max(hi, float(s.max()))
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class UniformGrid:
+    r"""The uniform time grid :math:`t_k = t_0 + k\,\Delta t`, k = 0..n-1, described without its samples.
+
+    A record of any length costs nothing until its times are asked for, a range at a time
+    (:meth:`times`); ``np.asarray(grid)`` gives every sample.
+
+    Attributes
+    ----------
+    t0 : float
+        First sample time [s].
+    dt : float
+        Step [s], > 0.
+    n : int
+        Number of samples, >= 2.
+    """
+
+    t0: float
+    dt: float
+    n: int
+
+    def __len__(self) -> int:
+        return self.n
+
+    def __getitem__(self, k: int) -> float:
+        """Time [s] of sample ``k`` (an integer index; negative counts from the end)."""
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
+            raise AnalysisError(f"a UniformGrid is indexed by sample number; use .times(lo, hi, step) for ranges, "
+                                f"got {k!r}")
+        k = int(k) + (self.n if k < 0 else 0)
+        if not 0 <= k < self.n:
+            raise AnalysisError(f"sample {k} is outside the grid of {self.n} samples")
+        return self.t0 + self.dt * k
+
+    def times(self, lo: int = 0, hi: int | None = None, step: int = 1) -> np.ndarray:
+        """Times [s] of the samples ``lo, lo + step, ... < hi`` (default: all)."""
+        return self.t0 + self.dt * np.arange(lo, self.n if hi is None else hi, step)
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        t = self.times()
+        return t if dtype is None else t.astype(dtype)
+
+    @property
+    def end(self) -> float:
+        """Last sample time [s]."""
+        return self.t0 + self.dt * (self.n - 1)
+
+    def count_before(self, x: float, side: str = "left", lo: int = 0, hi: int | None = None, step: int = 1) -> int:
+        """``np.searchsorted(self.times(lo, hi, step), x, side)`` without the times: how many lie below ``x``.
+
+        ``side="right"`` also counts the samples equal to ``x``.  The times compared are those
+        :meth:`times` returns, bit for bit.
+        """
+        n = len(range(lo, self.n if hi is None else hi, step))
+        if not math.isfinite(x):
+            return n if x > 0 else 0
+        t0, dt = self.t0, self.dt
+
+        def below(j: int) -> bool:
+            tj = t0 + dt * (lo + step * j)
+            return tj <= x if side == "right" else tj < x
+
+        j = int(min(max(math.floor(((x - t0) / dt - lo) / step) + 1, 0), n))
+        while j < n and below(j):
+            j += 1
+        while j > 0 and not below(j - 1):
+            j -= 1
+        return j
+
+
+def as_grid(t: Any, *, tol: float = GRID_TOL, name: str = "t",
+            hint: str = "build it with febeam.transient.time_grid") -> UniformGrid:
+    """``t`` as a :class:`UniformGrid`: a grid passes through, an array is checked by :func:`uniform_spacing`.
+
+    Parameters
+    ----------
+    t : UniformGrid or array_like, shape (n,)
+        Sample times [s].
+    tol, name, hint
+        As in :func:`uniform_spacing`.
+
+    Returns
+    -------
+    UniformGrid
+        ``t0 + k dt`` with ``dt = (t[-1] - t[0]) / (n - 1)``.
+    """
+    if isinstance(t, UniformGrid):
+        return t
+    t0, dt, n = uniform_spacing(np.ravel(t), tol=tol, name=name, hint=hint)
+    return UniformGrid(t0, dt, n)
 
 
 def whole_steps(duration: float, dt: float, *, minimum: int = 2) -> int:

@@ -23,6 +23,7 @@ Contract for implementers (as scipy's ``OdeSolver``):
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -33,6 +34,7 @@ import scipy.sparse as sp
 from ..errors import AnalysisError
 from ..excitation.signals import Signal
 from ..model.system import LinearSystem, RayleighDamping
+from ..numerics.timegrid import UniformGrid
 
 
 def transformed_system(system: LinearSystem, omega: float) -> LinearSystem:
@@ -63,14 +65,17 @@ class Problem:
     ----------
     system : LinearSystem
         The physical system.
-    t : ndarray, shape (n_t,)
-        Uniform time grid [s], starting at ``t[0]``.
+    t : ndarray, shape (n_t,), or UniformGrid
+        Uniform time grid [s], starting at ``t[0]``; a
+        :class:`~febeam.numerics.timegrid.UniformGrid` describes it without
+        holding its samples (:meth:`times` gives any range).
     B : ndarray, shape (n_dof, n_loads)
         Spatial load vectors.
     signals : tuple of Signal, length n_loads
         Time functions of the loads in the integrated frame.
-    G : ndarray, shape (n_t, n_loads)
-        ``signals`` sampled on ``t``.
+    G : ndarray, shape (n_t, n_loads), or None
+        ``signals`` sampled on ``t``; None: sampled when asked for, a range at
+        a time (:meth:`samples`).
     x0, v0 : ndarray, shape (n_dof,)
         Physical initial displacement [m] and velocity [m/s].
     Cd, Cv, Ca : ndarray, shape (n_out, n_dof)
@@ -85,7 +90,7 @@ class Problem:
     t: np.ndarray
     B: np.ndarray
     signals: tuple[Signal, ...]
-    G: np.ndarray
+    G: np.ndarray | None
     x0: np.ndarray
     v0: np.ndarray
     Cd: np.ndarray
@@ -94,11 +99,40 @@ class Problem:
     field: bool = False
     shift: float = 0.0
     progress_desc: str = "simulate"
+    _memo: dict = dataclasses.field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def dt(self) -> float:
         """Time step [s]."""
+        if isinstance(self.t, UniformGrid):
+            return self.t.dt
         return float(self.t[1] - self.t[0])
+
+    def times(self, lo: int = 0, hi: int | None = None, step: int = 1) -> np.ndarray:
+        """Times [s] of the samples ``lo, lo + step, ... < hi`` (default: every sample)."""
+        if isinstance(self.t, UniformGrid):
+            return self.t.times(lo, hi, step)
+        return np.asarray(self.t[lo:hi:step], dtype=float)
+
+    def samples(self, lo: int = 0, hi: int | None = None, step: int = 1) -> np.ndarray:
+        """The loads at the samples ``lo, lo + step, ... < hi``, shape (n_samples, n_loads).
+
+        Rows of ``G`` when the problem holds it, else the signals sampled there (those at every
+        ``step``-th sample of the whole grid are kept: the integrator and the result share them).
+        """
+        if self.G is not None:
+            return self.G[lo:hi:step]
+        key = (lo, hi if hi is not None else self.n_t, step)
+        if key in self._memo:
+            return self._memo[key]
+        grid = self.t if isinstance(self.t, UniformGrid) else None
+        t = None if grid else self.times(lo, hi, step)
+        G = np.empty((len(range(*key)), len(self.signals)))
+        for j, g in enumerate(self.signals):
+            G[:, j] = g.on_grid(grid, lo, key[1], step) if grid else g(t)
+        if key[:2] == (0, self.n_t):
+            self._memo[key] = G
+        return G
 
     @property
     def n_t(self) -> int:
@@ -120,7 +154,7 @@ class Problem:
 
     def load(self, k: int) -> np.ndarray:
         """Load vector at time index ``k``, shape (n_dof,)."""
-        return self.B @ self.G[k]
+        return self.B @ self.samples(k, k + 1)[0]
 
 
 @dataclass(frozen=True, eq=False)

@@ -66,7 +66,7 @@ def _alpha_loop(problem: Problem, beta: float, gamma: float, alpha_m: float, alp
         if fields:
             X, V, A = (np.empty((n_t, n)) for _ in range(3))
             X[0], V[0], A[0] = x, v, a
-        B, G = problem.B, problem.G
+        B, G = problem.B, problem.samples()
         c1, c2 = h2 * (0.5 - beta), h * (1 - gamma)
         d1, d2 = h2 * beta, h * gamma
         plain = alpha_m == 0.0 and alpha_f == 0.0
@@ -274,7 +274,7 @@ class CentralDifference(Integrator):
             x = x0
             Kc = K - (2.0 / (h * h)) * M
             Mm = M / (h * h) - (C / (2 * h) if C is not None else 0 * M)
-            B, G = problem.B, problem.G
+            B, G = problem.B, problem.samples()
             out = _output_map(problem)
             Y = np.empty((n_t, problem.n_out))
             fields = problem.field

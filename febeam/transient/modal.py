@@ -34,7 +34,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal as ssig
 
 from .. import _checks
 from ..errors import AnalysisError
@@ -44,10 +43,14 @@ from ..progress import Progress
 from ..excitation.signals import phi1, phi2
 from ..modal.state_space import complex_modes
 from ..model.system import LinearSystem
+from ..numerics.block_response import BlockInputs, block_length, forced_outputs
+from ..numerics.exponential import exp_on_grid
+from ..numerics.timegrid import UniformGrid
 from ..threads import blas_threads
 from .base import Integrator, Problem, Solution, Timer
 
 HOLDS = ("auto", "foh")
+KERNELS = ("auto", "block", "recurrence")  # how the forced span is stepped (ExactModal.kernel)
 STATE_SPACE_LIMIT = 1500  # DOFs up to which the complex-mode (dense) path is allowed
 DEFAULT_ALL_MODES = 400  # systems up to this size keep every mode by default
 DEFAULT_CUTOFF = 200.0  # otherwise keep modes up to this multiple of the highest load frequency
@@ -468,6 +471,12 @@ class ExactModal(Integrator):
         (``t[::decimate]``), as exact as the others: the recurrence still steps
         at the grid's dt and the free motion is evaluated in closed form at the
         returned samples.  The outputs' memory shrinks by the same factor.
+    kernel : {"auto", "block", "recurrence"}
+        How the steps under the load are taken (the results agree to round-off):
+        ``"block"`` forms the outputs as matrix products over blocks of steps
+        (:mod:`febeam.numerics.block_response`; fast for a few outputs),
+        ``"recurrence"`` steps every coordinate and sums them into the outputs
+        (fast for many outputs or the full fields); ``"auto"`` takes the cheaper.
 
     Notes
     -----
@@ -483,6 +492,7 @@ class ExactModal(Integrator):
     band: tuple[float, float] | None = None
     modes: ModalResult | None = None
     decimate: int = 1
+    kernel: str = "auto"
     name = "exact"
 
     def __post_init__(self) -> None:
@@ -492,6 +502,7 @@ class ExactModal(Integrator):
             _checks.positive("omega_max", self.omega_max, AnalysisError)
         _checks.one_of("hold", self.hold, HOLDS, AnalysisError)
         _checks.count("decimate", self.decimate, 1, AnalysisError)
+        _checks.one_of("kernel", self.kernel, KERNELS, AnalysisError)
         if self.band is not None:
             try:
                 lo, hi = self.band
@@ -541,7 +552,7 @@ class ExactModal(Integrator):
     def solve(self, problem: Problem) -> Solution:
         with Timer() as timer:
             fm = self.first_order_modes(problem)
-            sol = _run(fm, problem, self.hold, self.decimate)
+            sol = _run(fm, problem, self.hold, self.decimate, self.kernel)
         counters = dict(sol.counters)
         counters["wall_time"] = timer.elapsed
         return Solution(sol.Y, sol.X, sol.V, sol.A, counters)
@@ -583,11 +594,22 @@ class _Window:
     s: np.ndarray  # (n_terms,)
 
 
+def _count_before(problem: Problem, x: float, side: str) -> int:
+    """``searchsorted(t[:-1], x, side)``: the step starts ``t_k`` (k < n_t - 1) below ``x`` (or at it: ``"right"``)."""
+    if isinstance(problem.t, UniformGrid):
+        return problem.t.count_before(x, side, 0, problem.n_t - 1)
+    return int(np.searchsorted(problem.t[:-1], x, side=side))
+
+
+def _t(problem: Problem, k: int) -> float:
+    """Time [s] of sample ``k`` of the grid (negative: from the end)."""
+    return float(problem.t[k])
+
+
 def _windows(problem: Problem, hold: str) -> tuple[list[_Window], list[int]]:
     """Closed-form windows of every load, and the indices of loads taken under first-order hold."""
-    t = problem.t
-    n_steps = len(t) - 1
-    tn = t[:-1]
+    n_steps = problem.n_t - 1
+    t_first, t_last = _t(problem, 0), _t(problem, -1)
     out, foh = [], []
     for l, sig in enumerate(problem.signals):
         pieces = sig.pieces if hold == "auto" else None
@@ -595,15 +617,15 @@ def _windows(problem: Problem, hold: str) -> tuple[list[_Window], list[int]]:
             foh.append(l)
             continue
         for pc in pieces:
-            lo = max(pc.start, t[0])
-            hi = min(pc.stop, t[-1])
+            lo = max(pc.start, t_first)
+            hi = min(pc.stop, t_last)
             if not hi > lo:
                 continue
-            k0 = max(int(np.searchsorted(tn, lo, side="right") - 1), 0)
-            k1 = min(int(np.searchsorted(tn, hi, side="left")), n_steps)  # steps that start before hi
+            k0 = max(_count_before(problem, lo, "right") - 1, 0)
+            k1 = min(_count_before(problem, hi, "left"), n_steps)  # steps that start before hi
             if k1 <= k0:
                 continue
-            partial = tuple(k for k in sorted({k0, k1 - 1}) if tn[k] < lo or t[k + 1] > hi)
+            partial = tuple(k for k in sorted({k0, k1 - 1}) if _t(problem, k) < lo or _t(problem, k + 1) > hi)
             a = k0 + 1 if k0 in partial else k0
             b = k1 - 1 if (k1 - 1) in partial and k1 - 1 >= a else k1
             # The load is Re(sum A e^{st}) = sum (A e^{st} + conj(A) e^{conj(s) t}) / 2.
@@ -613,18 +635,45 @@ def _windows(problem: Problem, hold: str) -> tuple[list[_Window], list[int]]:
     return out, foh
 
 
+SCAN_CHUNK = 1 << 18  # samples of a sampled load inspected at a time for its span
+
+
+def _sampled_span(problem: Problem, foh: list[int]) -> tuple[int, int] | None:
+    """First and last sample at which a first-order-hold load is nonzero (None: none), in chunks."""
+    if problem.G is not None:
+        nz = np.flatnonzero(np.any(problem.G[:, foh] != 0, axis=1))
+        return (int(nz[0]), int(nz[-1])) if nz.size else None
+    first = last = None
+    for lo in range(0, problem.n_t, SCAN_CHUNK):
+        nz = np.flatnonzero(np.any(problem.samples(lo, min(lo + SCAN_CHUNK, problem.n_t))[:, foh] != 0, axis=1))
+        if nz.size:
+            first = lo + int(nz[0]) if first is None else first
+            last = lo + int(nz[-1])
+    return None if first is None else (first, last)
+
+
 def _load_span(problem: Problem, windows: list[_Window], foh: list[int]) -> tuple[int, int]:
     """Steps ``[k_s, k_e)`` outside which every load is zero (``k_s == k_e``: no load on the grid)."""
     starts = [w.k0 for w in windows]
     ends = [w.k1 for w in windows]
     if foh:
-        nz = np.flatnonzero(np.any(problem.G[:, foh] != 0, axis=1))
-        if nz.size:  # step n holds the samples n and n + 1
-            starts.append(max(int(nz[0]) - 1, 0))
-            ends.append(min(int(nz[-1]) + 1, problem.n_t - 1))
+        span = _sampled_span(problem, foh)
+        if span is not None:  # step n holds the samples n and n + 1
+            starts.append(max(span[0] - 1, 0))
+            ends.append(min(span[1] + 1, problem.n_t - 1))
     if not starts:
         return 0, 0
     return min(starts), max(ends)
+
+
+def _partial_increment(lam: np.ndarray, w: np.ndarray, win: _Window, k: int, problem: Problem) -> np.ndarray:
+    """Exact increment (m,) of the coordinates over step ``k``, which the window covers in part."""
+    h = problem.dt
+    tk, tk1 = _t(problem, k), _t(problem, k + 1)
+    sigma = max(win.lo - tk, 0.0)  # where the window starts inside the step [s]
+    tau = min(tk1, win.hi) - max(tk, win.lo)  # how long it lasts there [s]
+    kern = _kernel(lam[None, :], win.s[:, None], tau) * np.exp(lam * (h - sigma - tau))
+    return w * ((win.amp * np.exp(win.s * (tk + sigma))) @ kern)
 
 
 def _increments(lam: np.ndarray, P: np.ndarray, problem: Problem, windows: list[_Window], foh: list[int],
@@ -634,12 +683,11 @@ def _increments(lam: np.ndarray, P: np.ndarray, problem: Problem, windows: list[
     ``P`` (m, n_loads): input weights; ``kernels[i]`` (n_terms, m): the full-step kernels of ``windows[i]``.
     """
     h = problem.dt
-    t = problem.t
     U = np.zeros((len(lam), b - a), dtype=complex)
     if foh:
         z = lam * h
         p1, p2 = phi1(z), phi2(z)
-        Gm = P[:, foh] @ problem.G[a : b + 1, foh].T  # (m, b - a + 1) modal load of the sampled loads
+        Gm = P[:, foh] @ problem.samples(a, b + 1)[:, foh].T  # (m, b - a + 1) modal load of the sampled loads
         U += h * ((p1 - p2)[:, None] * Gm[:, :-1] + p2[:, None] * Gm[:, 1:])
     for win, Kh in zip(windows, kernels):
         w = P[:, win.load]  # (m,)
@@ -647,22 +695,72 @@ def _increments(lam: np.ndarray, P: np.ndarray, problem: Problem, windows: list[
         if hi > lo:
             # Full steps: A e^{s t_n} * kernel(h); one matrix product for every coordinate.
             half = len(win.s) // 2  # the second half of the terms are the conjugates of the first
-            E = np.exp(np.multiply.outer(win.s[:half], t[lo:hi]))  # (n_terms / 2, k)
+            E = np.exp(np.multiply.outer(win.s[:half], problem.times(lo, hi)))  # (n_terms / 2, k)
             AK = w[:, None] * (win.amp[:, None] * Kh).T  # (m, n_terms)
             U[:, lo - a : hi - a] += AK[:, :half] @ E + AK[:, half:] @ E.conj()
         for k in win.partial:
-            if not a <= k < b:
-                continue
-            sigma = max(win.lo - t[k], 0.0)  # where the window starts inside the step [s]
-            tau = min(t[k + 1], win.hi) - max(t[k], win.lo)  # how long it lasts there [s]
-            kern = _kernel(lam[None, :], win.s[:, None], tau) * np.exp(lam * (h - sigma - tau))
-            U[:, k - a] += w * ((win.amp * np.exp(win.s * (t[k] + sigma))) @ kern)
+            if a <= k < b:
+                U[:, k - a] += _partial_increment(lam, w, win, k, problem)
     return U
 
 
+def _block_inputs(lam: np.ndarray, P: np.ndarray, problem: Problem, windows: list[_Window], foh: list[int],
+                  kernels: list[np.ndarray]) -> BlockInputs:
+    """The same increments as :func:`_increments`, as real input sequences with per-coordinate weights.
+
+    A sampled load l gives two sequences, :math:`g_l[n]` and :math:`g_l[n + 1]`, weighted by
+    :math:`h(\\varphi_1 - \\varphi_2)P_l` and :math:`h\\varphi_2 P_l`; each term :math:`A e^{st}` of a window
+    (with its conjugate) gives :math:`\\mathrm{Re}\\,e^{s t_n}` and :math:`\\mathrm{Im}\\,e^{s t_n}` on the
+    window's full steps, weighted by :math:`w_1 + w_2` and :math:`i(w_1 - w_2)`, :math:`w_1, w_2` the
+    weights of the term and of its conjugate; the partial steps are impulses.
+    """
+    h = problem.dt
+    cols = []
+    if foh:
+        z = lam * h
+        p1, p2 = phi1(z), phi2(z)
+        for l in foh:
+            cols += [h * (p1 - p2) * P[:, l], h * p2 * P[:, l]]
+    terms = []  # (window, exponent) of every sequence pair
+    impulses = []
+    for win, Kh in zip(windows, kernels):
+        w = P[:, win.load]
+        half = len(win.s) // 2
+        for k in range(half):
+            w1, w2 = w * win.amp[k] * Kh[k], w * win.amp[k + half] * Kh[k + half]
+            cols += [w1 + w2, 1j * (w1 - w2)]
+            terms.append((win, win.s[k]))
+        impulses += [(k, _partial_increment(lam, w, win, k, problem)) for k in win.partial]
+    n_foh = len(foh)
+    grid = problem.t if isinstance(problem.t, UniformGrid) else None
+
+    def samples(lo: int, hi: int) -> np.ndarray:
+        X = np.zeros((len(cols), hi - lo))
+        if foh:
+            g = problem.samples(lo, hi + 1)[:, foh]
+            X[0 : 2 * n_foh : 2] = g[:-1].T
+            X[1 : 2 * n_foh : 2] = g[1:].T
+        for i, (win, s) in enumerate(terms):
+            a, b = max(win.full[0], lo), min(win.full[1], hi)
+            if b > a:
+                e = exp_on_grid(s, grid.t0, grid.dt, a, b)[0] if grid else np.exp(s * problem.times(a, b))
+                X[2 * n_foh + 2 * i, a - lo : b - lo] = e.real
+                X[2 * n_foh + 2 * i + 1, a - lo : b - lo] = e.imag
+        return X
+
+    W = np.column_stack(cols) if cols else np.zeros((len(lam), 0), dtype=complex)
+    return BlockInputs(W, samples, tuple(impulses))
+
+
 CHUNK_BYTES = 1 << 25  # complex working set of one time chunk (32 MiB)
-FREE_ROWS = 8192  # output samples of the free motion evaluated per matrix product
+FREE_ROWS = 256  # output samples per row of the free motion's matrix product
+FREE_CHUNK = 1 << 16  # output samples of the free motion evaluated per matrix product
 _NEGLIGIBLE = 1e-280  # |weight| below which a decayed coordinate is dropped (avoids subnormal arithmetic)
+#: The block kernel replaces the per-coordinate recurrence when its multiply-adds per step are below this
+#: many per coordinate: the recurrence (increments, lfilter, output product) costs ~40 ns per coordinate and
+#: step, several hundred BLAS multiply-adds; measured on the aluminium beam, 1-60 modes and 1-4 outputs, the
+#: block kernel was 1.0-5.5x faster (the full fields, hundreds of columns, stay with the recurrence).
+BLOCK_COST = 400
 
 
 def _block(width: int, least: int) -> int:
@@ -679,24 +777,30 @@ def _free(out: np.ndarray, lam: np.ndarray, W: np.ndarray, eta: np.ndarray, n0: 
           h: float, every: int) -> None:
     """Add the free motion ``eta_j e^{lam_j (n - n0) h}`` (from sample n0) at the output samples lo <= n < hi.
 
-    Closed form at the asked-for samples only: per block of rows one table ``e^{lam h every i}``
-    times the coordinates' weights at the block's first sample.
+    Closed form at the asked-for samples only, in rows of :data:`FREE_ROWS` samples: one matrix
+    product of the coordinates at each row's first sample, ``eta_j e^{lam_j (n_r - n0) h}``, with the
+    table ``W_jc e^{lam_j h every i}`` per chunk.
     """
     r0, r1 = _rows(lo, hi, every)
     if r1 <= r0:
         return
-    L = min(FREE_ROWS, _block(len(lam) + W.shape[1], 64), r1 - r0)
-    T = np.exp(np.multiply.outer(np.arange(L) * (every * h), lam))  # (L, m)
-    Tr, Ti = np.ascontiguousarray(T.real), np.ascontiguousarray(-T.imag)  # Re(T F) = Tr Re F + (-Ti) Im F
-    for r in range(r0, r1, L):
-        n = min(L, r1 - r)
-        Fw = (eta * np.exp(lam * ((r * every - n0) * h)))[:, None] * W  # (m, n_cols)
-        Fw[np.abs(Fw) < _NEGLIGIBLE] = 0.0
-        if not Fw.any():
+    m, n_cols = W.shape
+    L = min(FREE_ROWS, r1 - r0)
+    T = W[:, :, None] * np.exp(np.multiply.outer(lam * (every * h), np.arange(L)))[:, None, :]  # (m, cols, L)
+    Tf = np.empty((2 * m, n_cols * L))  # Re(F T) = [Re F, Im F] @ [Re T; -Im T], interleaved as F.view(float)
+    Tf[0::2], Tf[1::2] = T.real.reshape(m, -1), -T.imag.reshape(m, -1)
+    wmax = np.abs(W).max(axis=1)
+    per = max(1, min(FREE_CHUNK // L, _block(n_cols * L, 1)))  # rows of L samples per product
+    for c in range(r0, r1, per * L):
+        nb = -(-min(per * L, r1 - c) // L)
+        starts = c + L * np.arange(nb)
+        F = eta * np.exp(np.multiply.outer((starts * every - n0) * h, lam))  # (nb, m)
+        F[np.abs(F) * wmax < _NEGLIGIBLE] = 0.0
+        if not F.any():
             return  # decayed to nothing representable
-        block = out[r : r + n]
-        block += Tr[:n] @ Fw.real
-        block += Ti[:n] @ Fw.imag
+        Y = (F.view(np.float64) @ Tf).reshape(nb, n_cols, L).transpose(0, 2, 1).reshape(nb * L, n_cols)
+        n = min(nb * L, r1 - c)
+        out[c : c + n] += Y[:n]
 
 
 def _load_terms(G: np.ndarray, D: np.ndarray) -> np.ndarray:
@@ -713,19 +817,53 @@ def _load_terms(G: np.ndarray, D: np.ndarray) -> np.ndarray:
 def _load_rates(problem: Problem, every: int) -> np.ndarray:
     """Time derivatives of the load signals at the returned samples, shape (n_rows, n_loads)."""
     try:
-        return np.column_stack([sig.derivative()(problem.t[::every]) for sig in problem.signals])
+        t_out = problem.times(0, None, every)
+        return np.column_stack([sig.derivative()(t_out) for sig in problem.signals])
     except AnalysisError as exc:
         raise AnalysisError(f"accelerations on the reduced complex-mode path need the loads' time derivative: "
                             f"{exc}; record displacements and velocities, or keep every mode") from None
 
 
-def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1) -> Solution:
+
+def _use_blocks(kernel: str, m: int, n_cols: int, n_seq: int, every: int) -> bool:
+    """Whether the block kernel is the cheaper way through the forced span (``kernel="auto"``)."""
+    if kernel != "auto":
+        return kernel == "block"
+    L = block_length(every)
+    cost = n_seq * n_cols * (L // every) + 2 * m * (n_seq + n_cols)  # multiply-adds per step
+    return cost <= BLOCK_COST * m
+
+
+def _recurrence(out, lam, W, P, problem, windows, foh, kernels, eta, k_s, k_e, every, bar) -> np.ndarray:
+    """The forced span by the per-coordinate recurrence (``lfilter``, in time chunks); the state at ``k_e``."""
+    from ..numerics.lazy import scipy_signal
+
+    lfilter = scipy_signal().lfilter
+    m = len(lam)
+    mu = np.exp(lam * problem.dt)
+    zi = (mu * eta)[:, None]
+    chunk = _block(m + W.shape[1], 1024)  # steps per chunk: increments (m) and their outputs (n_cols)
+    U = None
+    for a in range(k_s, k_e, chunk):
+        b = min(a + chunk, k_e)
+        U = _increments(lam, P, problem, windows, foh, a, b, kernels)
+        for j in range(m):
+            U[j], zi[j] = lfilter([1.0], [1.0, -mu[j]], U[j], zi=zi[j])
+        bar.update(b - a)
+        r0, r1 = _rows(a + 1, b + 1, every)  # U[:, i] is the sample a + 1 + i
+        if r1 > r0:
+            out[r0:r1] += (U[:, r0 * every - a - 1 :: every].T @ W).real
+    return U[:, -1]
+
+
+def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kernel: str = "auto") -> Solution:
     """Modal histories and outputs at the samples ``0, every, 2 every, ...`` of ``problem.t``.
 
-    The forced span is stepped by the exact recurrence (``lfilter``, one contiguous row per
-    coordinate, in time chunks); the motion before and after it is free, evaluated in closed form
-    at the output samples; outputs are one matrix product of the modal histories with the output
-    rows ``C X`` per chunk, so the memory is that of the outputs plus a fixed working set.
+    The forced span is stepped exactly, by the block kernel (:mod:`febeam.numerics.block_response`:
+    the outputs as matrix products per block of steps) when few outputs are asked for, else by the
+    per-coordinate recurrence (``lfilter``, one contiguous row per coordinate, in time chunks); the
+    motion before and after it is free, evaluated in closed form at the output samples.  Memory:
+    the outputs plus a fixed working set; the loads are sampled a chunk at a time.
     """
     lam = fm.lam + problem.shift
     h = problem.dt
@@ -746,28 +884,25 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1) -> So
     windows, foh = _windows(problem, hold)
     k_s, k_e = _load_span(problem, windows, foh)
     kernels = [_kernel(lam[None, :], w.s[:, None], h) for w in windows]
-    chunk = _block(m + W.shape[1], 1024)  # steps per chunk: increments (m) and their outputs (n_cols)
-    mu = np.exp(lam * h)
-    bounds = list(range(k_s, k_e, chunk))
-    with blas_threads(), Progress(max(m * len(bounds), 1), problem.progress_desc) as bar:
+    n_seq = 2 * len(foh) + sum(len(w.s) for w in windows)
+    blocks = _use_blocks(kernel, m, W.shape[1], n_seq, every)
+    with blas_threads(), Progress(max(k_e - k_s, 1), problem.progress_desc) as bar:
         _free(out, lam, W, eta0, 0, 0, k_s + 1, h, every)  # before the load (all of it without one)
-        if bounds:
+        if k_e > k_s:
             eta = eta0 * np.exp(lam * (k_s * h))
-            zi = (mu * eta)[:, None]
-            for a in bounds:
-                b = min(a + chunk, k_e)
-                U = _increments(lam, P, problem, windows, foh, a, b, kernels)
-                for j in range(m):
-                    U[j], zi[j] = ssig.lfilter([1.0], [1.0, -mu[j]], U[j], zi=zi[j])
-                    bar.update()
-                r0, r1 = _rows(a + 1, b + 1, every)  # U[:, i] is the sample a + 1 + i
-                if r1 > r0:
-                    out[r0:r1] += (U[:, r0 * every - a - 1 :: every].T @ W).real
-            eta = U[:, -1]
-            _free(out, lam, W, eta, k_e, k_e + 1, n_t, h, every)  # after the load
+            if blocks:
+                end, eta = forced_outputs(out, W, lam, h, eta, k_s, k_e, n_t - 1, every,
+                                          _block_inputs(lam, P, problem, windows, foh, kernels))
+                bar.update(k_e - k_s)
+            else:
+                end, eta = k_e, _recurrence(out, lam, W, P, problem, windows, foh, kernels, eta, k_s, k_e, every,
+                                            bar)
+            if eta is not None:
+                _free(out, lam, W, eta, end, end + 1, n_t, h, every)  # after the load
     Y = out[:, :n_out].copy(order="F") if fields else out
-    G = problem.G[::every]
     DB = fm.feed(B)  # direct acceleration per unit load
+    direct = np.any(problem.Ca) or fields or fm.feed_v is not None or (fm.static is not None and np.any(problem.Cd))
+    G = problem.samples(0, n_t, every) if direct else None
     if np.any(problem.Ca):
         Y += _load_terms(G, problem.Ca @ DB)
     if fields:
@@ -792,7 +927,7 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1) -> So
         n_static = B.shape[1]
     counters = {"steps": n_t - 1, "factorizations": 0, "modes": fm.n_modes, "coordinates": m,
                 "modal_path": fm.kind, "omega_kept": fm.omega_kept, "static_solves": n_static,
-                "forced_steps": k_e - k_s, "decimate": every}
+                "forced_steps": k_e - k_s, "decimate": every, "kernel": "block" if blocks else "recurrence"}
     if fields:
         return Solution(Y, X, V, A, counters)
     return Solution(Y, counters=counters)

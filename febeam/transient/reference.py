@@ -27,7 +27,7 @@ def expm_reference(problem: Problem) -> np.ndarray:
     M = sys_.dense("M")
     Minv = np.linalg.inv(M)
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ sys_.dense("K"), -Minv @ sys_.dense("C")]])
-    t = problem.t
+    t = problem.times()
     h = problem.dt
     Bx = np.vstack([np.zeros((n, problem.B.shape[1])), Minv @ problem.B])  # (2n, n_loads)
     x0, v0 = problem.initial_state()
@@ -68,11 +68,11 @@ def expm_reference(problem: Problem) -> np.ndarray:
 
     def out(yv: np.ndarray, k: int) -> np.ndarray:
         x, v = yv[:n].real, yv[n:].real
-        a = Minv @ (problem.B @ problem.G[k] - sys_.dense("K") @ x - sys_.dense("C") @ v)
+        a = Minv @ (problem.B @ G[k] - sys_.dense("K") @ x - sys_.dense("C") @ v)
         return Cx @ np.concatenate([x, v]) + problem.Ca @ a
 
+    G = problem.samples()
     Y[0] = out(y, 0)
-    G = problem.G
     for k in range(len(t) - 1):
         t0, t1 = t[k], t[k + 1]
         inner = [c for c in cuts if t0 < c < t1]

@@ -13,7 +13,7 @@ from ..errors import AnalysisError
 from ..excitation.signals import Sampled, Signal, T_inverse
 from ..model.system import LinearSystem
 from ..numerics.exponential import exp_scaled
-from ..numerics.timegrid import GRID_TOL, uniform_spacing
+from ..numerics.timegrid import UniformGrid, as_grid
 from .base import Integrator, Problem
 from .direct import CentralDifference, GeneralizedAlpha, HHT, Newmark
 from .loads import BaseExcitation, NodalLoad, PointForce
@@ -35,13 +35,31 @@ METHODS: dict[str, type[Integrator]] = {
 GRID_ARRAYS = 4
 
 
-def time_grid(duration: float, dt: float) -> np.ndarray:
-    """Uniform grid ``0, dt, ..., duration`` [s] (the last point within dt/1e6 of ``duration``)."""
+def time_grid(duration: float, dt: float, *, lazy: bool = False) -> np.ndarray | UniformGrid:
+    """Uniform grid ``0, dt, ..., duration`` [s] (the last point within dt/1e6 of ``duration``).
+
+    Parameters
+    ----------
+    duration : float
+        Record length [s], at least one step.
+    dt : float
+        Step [s].
+    lazy : bool
+        Return a :class:`~febeam.numerics.timegrid.UniformGrid` (the same times, none of them
+        held) instead of the array: :func:`simulate` then never holds a full-length array with the
+        exact method, whose memory is that of the returned samples (see ``decimate``).
+
+    Returns
+    -------
+    ndarray, shape (n_t,), or UniformGrid
+    """
     duration = _checks.positive("duration", duration, AnalysisError)
     dt = _checks.positive("dt", dt, AnalysisError)
     steps = np.floor(duration / dt * (1 + 1e-12) + 1e-9)
     if steps < 1:
         raise AnalysisError(f"duration ({duration:g} s) must be at least one step dt ({dt:g} s)")
+    if lazy:
+        return UniformGrid(0.0, dt, int(steps) + 1)
     # the grid, the load and at least one response: refuse before numpy tries to allocate them
     budget.require_memory("duration / dt", f"{duration:g} s / {dt:g} s", GRID_ARRAYS * budget.FLOAT * (steps + 1),
                           f"{steps + 1:.3g} time samples")
@@ -59,9 +77,6 @@ def _as_method(method: str | Integrator) -> Integrator:
     raise AnalysisError(f"method must be a name or an Integrator instance, got {method!r}")
 
 
-def _check_grid(t: Any) -> np.ndarray:
-    t0, h, n = uniform_spacing(np.ravel(t), tol=GRID_TOL, hint="build it with febeam.transient.time_grid")
-    return t0 + h * np.arange(n)
 
 
 def simulate(
@@ -86,8 +101,9 @@ def simulate(
         The system (beam or lumped).
     loads : PointForce, NodalLoad, BaseExcitation, or a sequence of them
         The excitation; at most one :class:`BaseExcitation`.
-    t : array_like, shape (n_t,)
-        Uniform time grid [s] (see :func:`time_grid`).
+    t : array_like, shape (n_t,), or UniformGrid
+        Uniform time grid [s] (see :func:`time_grid`; ``time_grid(..., lazy=True)``
+        describes it without holding its samples).
     method : str or Integrator
         ``"exact"`` (default, modal superposition without discretisation
         error), ``"newmark"``, ``"hht"``, ``"generalized-alpha"``,
@@ -131,12 +147,19 @@ def simulate(
     if not isinstance(system, LinearSystem):
         raise AnalysisError(f"system must be a LinearSystem, got {type(system).__name__}")
     integrator = _as_method(method)
-    t = _check_grid(t)
+    grid = as_grid(t)
     every = getattr(integrator, "decimate", 1) if decimate is None else _checks.count("decimate", decimate, 1,
                                                                                          AnalysisError)
-    if isinstance(integrator, ExactModal) and integrator.decimate != every:
+    exact = isinstance(integrator, ExactModal)
+    if exact and integrator.decimate != every:
         integrator = dataclasses.replace(integrator, decimate=every)
-    t_out = t[::every]
+    rows = (grid.n - 1) // every + 1
+    # What will be held: the returned samples (times, loads, outputs, fields) and, for the step-by-step
+    # methods, the grid, the sampled loads and their working arrays at every step.
+    held = rows * (2 + len(tuple(outputs)) + (3 * system.n_dof if field else 0)) + (0 if exact else GRID_ARRAYS * grid.n)
+    budget.require_memory("duration / dt", f"{grid.end - grid.t0:g} s / {grid.dt:g} s", budget.FLOAT * held,
+                          f"{rows:.3g} returned samples" + ("" if exact else f" of {grid.n:.3g} time steps"))
+    t_out = grid.times(0, None, every)
     shift = _checks.finite("shift", shift, AnalysisError)
     if isinstance(loads, (PointForce, NodalLoad, BaseExcitation)):
         loads = (loads,)
@@ -160,13 +183,15 @@ def simulate(
     B = np.column_stack(cols)
     if shift:
         sigs = [T_inverse(g, shift) for g in sigs]
-    G = np.empty((len(t), len(sigs)))  # filled column by column: one sampled signal at a time in memory
-    for j, g in enumerate(sigs):
-        G[:, j] = g(t)
-    if not np.all(np.isfinite(G)):
-        raise AnalysisError("a load is not finite on the time grid (overflow of exp(shift t)?)")
-    # The applied signals at the returned samples; in the physical frame they are G's columns.
-    applied = G[::every] if not shift else np.column_stack([g(t_out) for g in applied])
+    for g in sigs:
+        g(np.array([grid.t0, grid.end]))  # a signal that overflows on the grid does so at an end: refused here
+    if exact:  # sampled a chunk at a time where needed (the returned samples at least)
+        t, G = grid, None
+    else:
+        t = grid.times()
+        G = np.empty((len(t), len(sigs)))  # filled column by column: one sampled signal at a time in memory
+        for j, g in enumerate(sigs):
+            G[:, j] = g(t)
     n = system.n_dof
 
     def vec(v, name):
@@ -194,6 +219,8 @@ def simulate(
                       Cd=np.array(Cd).reshape(len(outs), n), Cv=np.array(Cv).reshape(len(outs), n),
                       Ca=np.array(Ca).reshape(len(outs), n), field=field, shift=shift, progress_desc=progress)
     sol = integrator.solve(problem)
+    # The applied signals at the returned samples; in the physical frame they are the problem's own.
+    applied = problem.samples(0, None, every) if not shift else np.column_stack([g(t_out) for g in applied])
     X, V, A = sol.X, sol.V, sol.A
     Y = np.asarray(sol.Y)
     if len(Y) != len(t_out):  # an integrator that returns every step: keep the asked-for ones
@@ -201,7 +228,7 @@ def simulate(
     if not Y.flags.writeable:
         Y = Y.copy()
     if base is not None and any(rb for _, rb in base_add):
-        ub, vb, ab = base.motion(t_out - t[0])
+        ub, vb, ab = base.motion(t_out - grid.t0)
         for k, (q, rb) in enumerate(base_add):
             if rb:
                 m = {"displacement": ub, "velocity": vb, "acceleration": ab}[q]
