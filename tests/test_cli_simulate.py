@@ -178,3 +178,19 @@ def test_xdmf_needs_a_beam_and_the_suffix(tmp_path, capsys):
     assert main(["simulate", "models/aluminium.toml", "--xdmf", str(tmp_path / "d.vtu")]) == 2
     assert "--xdmf must end in .xdmf" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_decimate_writes_every_kth_sample_of_the_full_run(tmp_path, capsys):
+    args = ["simulate", "models/two_dof.toml", "--signal", "burst", "--omega0", "15.4", "--cycles", "6",
+            "--omega-i", "0.7869", "--amplitude", "1", "--force-at", "x2", "--output", "x2", "--duration", "2",
+            "--dt", "1e-3"]
+    assert main(args + ["--out", str(tmp_path / "full.npz")]) == 0
+    assert main(args + ["--decimate", "7", "--out", str(tmp_path / "dec.npz")]) == 0
+    capsys.readouterr()
+    with np.load(tmp_path / "full.npz") as f, np.load(tmp_path / "dec.npz") as d:
+        np.testing.assert_array_equal(d["t"], f["t"][::7])
+        np.testing.assert_allclose(d["x2_displacement"], f["x2_displacement"][::7], rtol=0,
+                                   atol=1e-12 * np.abs(f["x2_displacement"]).max())
+        np.testing.assert_array_equal(d["load"], f["load"][::7])
+        assert int(d["decimate"]) == 7 and float(d["dt"]) == pytest.approx(7e-3)
+        assert "decimate" not in f.files

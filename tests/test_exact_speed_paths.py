@@ -11,6 +11,7 @@ import pytest
 import scipy.sparse as sp
 
 import febeam
+import febeam.numerics.block_response as block_response
 import febeam.transient.modal as modal
 from febeam.errors import AnalysisError
 from febeam.excitation.signals import ExpSignal, Piece, Sampled, ToneBurst
@@ -117,12 +118,18 @@ def test_time_chunks_give_the_unchunked_result(monkeypatch):
     t = time_grid(0.06, 1e-5)
     g = np.sin(900.0 * t) * np.exp(-20.0 * t)  # a sampled load over the whole record: 6000 forced steps
     load = [PointForce(Sampled(t, g), at="tip"), BURST]
-    whole = simulate(sys_, load, t, outputs=OUTPUTS, decimate=3)
+    whole = {k: simulate(sys_, load, t, outputs=OUTPUTS, decimate=3, method=ExactModal(kernel=k))
+             for k in ("block", "recurrence")}
     monkeypatch.setattr(modal, "CHUNK_BYTES", 1)  # the smallest chunk: 1024 steps
     monkeypatch.setattr(modal, "FREE_ROWS", 97)
-    chunked = simulate(sys_, load, t, outputs=OUTPUTS, decimate=3)
-    for name in whole.names:
-        assert rel_err(chunked[name], whole[name]) < ROUND_OFF, name
+    monkeypatch.setattr(modal, "FREE_CHUNK", 300)
+    monkeypatch.setattr(modal, "LOAD_ROWS", 1000)
+    monkeypatch.setattr(modal, "SCAN_CHUNK", 777)
+    monkeypatch.setattr(block_response, "CHUNK_STEPS", 200)
+    for kernel, w in whole.items():
+        chunked = simulate(sys_, load, t, outputs=OUTPUTS, decimate=3, method=ExactModal(kernel=kernel))
+        for name in w.names:
+            assert rel_err(chunked[name], w[name]) < ROUND_OFF, (kernel, name)
 
 
 def test_reduced_complex_modes_against_expm():

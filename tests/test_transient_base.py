@@ -33,7 +33,9 @@ def test_base_acceleration_equals_the_inertial_load(method):
     a_b = ToneBurst(9.81, 565.0, 8, 1.9)
     r1 = simulate(sys_, BaseExcitation(a_b), t, method=method, outputs=["tip"])
     r2 = simulate(sys_, NodalLoad(a_b, -(sys_.M @ sys_.base_influence)), t, method=method, outputs=["tip"])
-    assert np.array_equal(r1.load, a_b(t))  # the recorded load is the base acceleration
+    # the recorded load is the base acceleration (the exact method evaluates the closed form on the grid:
+    # to the round-off of the phase s t)
+    assert np.allclose(r1.load, a_b(t), rtol=0, atol=1e-14 * np.abs(a_b(t)).max())
     assert np.allclose(r1["tip_displacement"], r2["tip_displacement"], rtol=0,
                        atol=1e-12 * np.abs(r2["tip_displacement"]).max())
 

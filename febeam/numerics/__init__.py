@@ -6,18 +6,21 @@ from everywhere else:
 * :mod:`.phi` — the functions :math:`\\varphi_k(z)` of exponential integrals;
 * :mod:`.exponential` — a record times :math:`e^{\\pm\\Omega t}` with one
   overflow and underflow policy;
-* :mod:`.timegrid` — checks of uniform time grids and record lengths.
+* :mod:`.timegrid` — checks of uniform time grids and record lengths, and the
+  grid described without its samples (:class:`~.timegrid.UniformGrid`);
+* :mod:`.block_response` — outputs of a diagonal linear recurrence (exact modal
+  coordinates) a block of steps at a time, as matrix products.
 
 The kernels depend on numpy and on :mod:`febeam.errors` / ``febeam._checks``
 only (no other febeam module), so any layer of the package may import them.
 """
 
-from .exponential import EXP_LIMIT, UNDERFLOW_RATIO, exp_scaled, underflow_time
+from .exponential import EXP_LIMIT, UNDERFLOW_RATIO, exp_on_grid, exp_scaled, underflow_time
 from .phi import phi, phi1, phi2
-from .timegrid import GRID_TOL, RECORD_TOL, ROUNDOFF, uniform_spacing, whole_steps
+from .timegrid import GRID_TOL, RECORD_TOL, ROUNDOFF, UniformGrid, as_grid, uniform_spacing, whole_steps
 
 __all__ = [
     "phi", "phi1", "phi2",
-    "EXP_LIMIT", "UNDERFLOW_RATIO", "exp_scaled", "underflow_time",
-    "GRID_TOL", "RECORD_TOL", "ROUNDOFF", "uniform_spacing", "whole_steps",
+    "EXP_LIMIT", "UNDERFLOW_RATIO", "exp_on_grid", "exp_scaled", "underflow_time",
+    "GRID_TOL", "RECORD_TOL", "ROUNDOFF", "UniformGrid", "as_grid", "uniform_spacing", "whole_steps",
 ]

@@ -18,11 +18,15 @@ The integral is evaluated
   :math:`h[(\\varphi_1 - \\varphi_2) g_n + \\varphi_2 g_{n+1}]`, :math:`z = \\lambda h` —
   exact to round-off for piecewise-linear loads.
 
-The recurrence runs in compiled code (``scipy.signal.lfilter``) over the steps that carry a
-load only; before and after them the motion is free, :math:`\\eta(t) = e^{\\lambda(t - t_e)}\\eta(t_e)`,
-evaluated in closed form at the returned samples.  Outputs are formed as matrix products of
-the modal histories with the output rows, one time chunk at a time, so that memory is that of
-the returned outputs plus a fixed working set.
+The recurrence is taken over the steps that carry a load only; before and after them the motion
+is free, :math:`\\eta(t) = e^{\\lambda(t - t_e)}\\eta(t_e)`, evaluated in closed form at the
+returned samples.  Under the load, with a few outputs, the outputs themselves are formed block by
+block of steps as matrix products (:mod:`febeam.numerics.block_response`: the initial state of each
+block times the powers :math:`e^{\\lambda h k}`, and the block's inputs times the outputs' own
+impulse responses); with many outputs (the full fields) each coordinate is stepped by
+``scipy.signal.lfilter`` and the histories are multiplied by the output rows.  Both give the same
+samples to round-off (``ExactModal(kernel=...)``).  The loads are sampled from their description
+a chunk at a time, so that memory is that of the returned outputs plus a fixed working set.
 Modes left out (by count, maximum frequency or a frequency band) are represented by a static
 (residual-flexibility) correction of the displacement,
 :math:`(K^{-1} - \\sum_{kept} \\phi_j\\phi_j^T/\\omega_j^2) f(t)`.
@@ -803,15 +807,19 @@ def _free(out: np.ndarray, lam: np.ndarray, W: np.ndarray, eta: np.ndarray, n0: 
         out[c : c + n] += Y[:n]
 
 
-def _load_terms(G: np.ndarray, D: np.ndarray) -> np.ndarray:
-    """``G @ D.T`` for a few loads: ``G`` (n_rows, n_loads), ``D`` (n_cols, n_loads); one pass per load.
+LOAD_ROWS = 1 << 16  # rows of the direct load terms added per pass (a fixed working set)
 
-    (A matrix product with an inner dimension of one or two runs ~25x slower than the broadcast.)
+
+def _add_load_terms(Y: np.ndarray, G: np.ndarray, D: np.ndarray) -> None:
+    """``Y += G @ D.T`` for a few loads: ``G`` (n_rows, n_loads), ``D`` (n_cols, n_loads), in row chunks.
+
+    One broadcast pass per load (a matrix product with an inner dimension of one or two runs ~25x
+    slower), a chunk of rows at a time so that no temporary of the outputs' size is made.
     """
-    out = np.multiply.outer(G[:, 0], D[:, 0])
-    for l in range(1, G.shape[1]):
-        out += np.multiply.outer(G[:, l], D[:, l])
-    return out
+    for r in range(0, len(Y), LOAD_ROWS):
+        block = Y[r : r + LOAD_ROWS]
+        for l in range(G.shape[1]):
+            block += np.multiply.outer(G[r : r + LOAD_ROWS, l], D[:, l])
 
 
 def _load_rates(problem: Problem, every: int) -> np.ndarray:
@@ -904,26 +912,26 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
     direct = np.any(problem.Ca) or fields or fm.feed_v is not None or (fm.static is not None and np.any(problem.Cd))
     G = problem.samples(0, n_t, every) if direct else None
     if np.any(problem.Ca):
-        Y += _load_terms(G, problem.Ca @ DB)
+        _add_load_terms(Y, G, problem.Ca @ DB)
     if fields:
         X, V, A = (np.ascontiguousarray(out[:, n_out + i * n : n_out + (i + 1) * n]) for i in range(3))
-        A += _load_terms(G, DB)
+        _add_load_terms(A, G, DB)
     if fm.feed_v is not None:
         DvB = fm.feed_v(B)  # direct velocity per unit load
-        Y += _load_terms(G, problem.Cv @ DvB)
+        _add_load_terms(Y, G, problem.Cv @ DvB)
         if fields or np.any(problem.Ca):
             Gdot = _load_rates(problem, every)
-            Y += _load_terms(Gdot, problem.Ca @ DvB)
+            _add_load_terms(Y, Gdot, problem.Ca @ DvB)
             if fields:
-                V += _load_terms(G, DvB)
-                A += _load_terms(Gdot, DvB)
+                _add_load_terms(V, G, DvB)
+                _add_load_terms(A, Gdot, DvB)
     n_static = 0
     if fm.static is not None:
         RB = fm.static(B)
         if np.any(problem.Cd):
-            Y += _load_terms(G, problem.Cd @ RB)
+            _add_load_terms(Y, G, problem.Cd @ RB)
         if fields:
-            X += _load_terms(G, RB)
+            _add_load_terms(X, G, RB)
         n_static = B.shape[1]
     counters = {"steps": n_t - 1, "factorizations": 0, "modes": fm.n_modes, "coordinates": m,
                 "modal_path": fm.kind, "omega_kept": fm.omega_kept, "static_solves": n_static,

@@ -34,8 +34,12 @@ it is preloaded (``ctypes.CDLL(..., RTLD_GLOBAL)``) before the import.
 Also printed: the exact method's throughput in coordinate-samples per second (coordinates x steps /
 wall time, over the record and over the steps under the load, the only ones it steps) beside the rate
 of the bare recurrence ``scipy.signal.lfilter([1], [1, -mu], u)`` on one complex coordinate, measured
-in the same run; and the ratio to the peer with the modes solved once (``modal_basis``).  Long records
-and memory: ``long_records.py``; a general damping matrix on large meshes: ``exact_general_c.py``.
+in the same run; and the ratio to the peer with the modes solved once (``modal_basis``).  The exact
+method takes the steps under the load with its block kernel (outputs as matrix products per block of
+steps, ``febeam.numerics.block_response``); the same run times the per-coordinate recurrence it
+replaced (``ExactModal(kernel="recurrence")``) and prints how far apart the two are.  The closing
+SUMMARY lines gather the numbers of the targets.  Long records and memory: ``long_records.py``; a
+general damping matrix on large meshes: ``exact_general_c.py``.
 
 Usage: python validation/benchmarks/transient.py [--quick] [--repeat N] [--no-opensees]
 """
@@ -315,6 +319,7 @@ def main(argv=None) -> int:
     candidates = [
         ("exact (default: modes <= 200 omega0 + static)", ExactModal()),
         ("exact (default, modes solved once: modal_basis)", ExactModal(modes=basis)),
+        ("exact (modes solved once, per-coordinate recurrence)", ExactModal(modes=basis, kernel="recurrence")),
         ("exact (3 modes + static)", ExactModal(n_modes=3)),
         ("exact (60 modes + static)", ExactModal(n_modes=60)),
         ("newmark (average acceleration)", Newmark()),
@@ -322,7 +327,7 @@ def main(argv=None) -> int:
         ("generalized-alpha (rho_inf = 0.9)", GeneralizedAlpha()),
         ("central difference", CentralDifference()),
     ]
-    rows, coords, forced = {}, {}, {}
+    rows, coords, forced, tips = {}, {}, {}, {}
     for label, method in candidates:
         try:
             wall, res = median_time(lambda: simulate(system, LOAD, t, method=method), repeat)
@@ -331,6 +336,7 @@ def main(argv=None) -> int:
             print(f"{label:48s} refused: {str(exc)[:110]}")
             continue
         coords[label] = res.counters.get("coordinates")
+        tips[label] = res["tip_displacement"]
         forced[label] = res.counters.get("forced_steps")
         rows[label] = (wall, np.abs(res["tip_displacement"] - ref).max() / peak)
     nm_x = simulate(system, LOAD, t, method=Newmark())["tip_displacement"]
@@ -384,8 +390,20 @@ def main(argv=None) -> int:
     k_f = forced["exact (default: modes <= 200 omega0 + static)"]
     print(f"  the recurrence steps only the {k_f} steps under the load (the free decay after it is closed form): "
           f"{m * k_f / exact[0]:.3g} coordinate-samples/s of them, lfilter / exact = {bare * exact[0] / (m * k_f):.1f}")
+    once = "exact (default, modes solved once: modal_basis)"
+    old_new = np.abs(tips[once] - tips["exact (modes solved once, per-coordinate recurrence)"]).max() / peak
+    print(f"  block kernel vs the per-coordinate recurrence (same modes): {old_new:.1e} of the peak apart")
     load1 = os.getloadavg()
     print(f"load average before {load0[0]:.2f}, after {load1[0]:.2f} (1 min)")
+    print("\nSUMMARY (same run)")
+    print(f"  febeam exact, modes solved once: {solved_once[0]:.4f} s; default (modes solved in the call): "
+          f"{exact[0]:.4f} s; error {solved_once[1]:.2e} of the peak vs the independent reference (target <= 1e-8)")
+    if peer:
+        print(f"  OpenSeesPy at its best setting: {peer[0]:.3f} s; ratio {peer[0] / solved_once[0]:.0f}x with the modes "
+              f"solved once, {peer[0] / exact[0]:.0f}x with them solved in the call (target >= 500)")
+    rate_once = m * n_steps / solved_once[0]
+    print(f"  lfilter {bare:.3g} samples/s; febeam {rate_once:.3g} coordinate-samples/s (modes solved once), "
+          f"{rate:.3g} (default): lfilter / febeam = {bare / rate_once:.2f}, {bare / rate:.2f} (target <= 2)")
 
     print("\ncost growth with the mesh (same load; Newmark timed on 200 steps, exact on the full record)")
     print(f"{'elements':>8s} {'DOFs':>6s} {'newmark us/step':>15s} {'exact wall [s]':>14s} {'exact modes':>11s}")
