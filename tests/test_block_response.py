@@ -225,3 +225,13 @@ def test_exp_on_grid_against_direct_exponentials():
     phase = np.abs(s)[:, None] * (0.25 + 1e-5 * n)  # |s t|: the round-off of the phase, eps |s t|, is in both
     assert (np.abs(got / want - 1) <= 8 * 2.2e-16 * (1 + phase)).all()
     np.testing.assert_array_equal(exp_on_grid(s, 0.25, 1e-5, 5, 100_000, 1)[:, ::3], got)  # whatever the stride
+
+
+def test_a_coarse_decimation_takes_the_recurrence_with_the_same_samples():
+    sys_ = febeam.chain([2.0, 0.5], [600.0, 3000.0]).with_rayleigh(0.3, 2e-4)
+    load = PointForce(ToneBurst(1.0, 20.0, 6, 0.5), at="x2")
+    t = time_grid(5.0, 1e-4, lazy=True)
+    full = simulate(sys_, load, t, outputs=["x1"])
+    dec = simulate(sys_, load, t, outputs=["x1"], decimate=5000, method=ExactModal(kernel="block"))
+    assert full.counters["kernel"] == "block" and dec.counters["kernel"] == "recurrence"
+    assert rel_err(dec["x1_displacement"], full["x1_displacement"][::5000]) < ROUND_OFF

@@ -157,6 +157,8 @@ class UniformGrid:
         return self.t0 + self.dt * np.arange(lo, self.n if hi is None else hi, step)
 
     def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
+        if copy is False:
+            raise ValueError("a UniformGrid holds no samples to share: its times are made when asked for")
         t = self.times()
         return t if dtype is None else t.astype(dtype)
 

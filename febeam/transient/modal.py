@@ -481,6 +481,8 @@ class ExactModal(Integrator):
         (:mod:`febeam.numerics.block_response`; fast for a few outputs),
         ``"recurrence"`` steps every coordinate and sums them into the outputs
         (fast for many outputs or the full fields); ``"auto"`` takes the cheaper.
+        A decimation above 4096 always takes the recurrence (the blocks would
+        be as long as the decimation).
 
     Notes
     -----
@@ -750,6 +752,10 @@ def _block_inputs(lam: np.ndarray, P: np.ndarray, problem: Problem, windows: lis
                 e = exp_on_grid(s, grid.t0, grid.dt, a, b)[0] if grid else np.exp(s * problem.times(a, b))
                 X[2 * n_foh + 2 * i, a - lo : b - lo] = e.real
                 X[2 * n_foh + 2 * i + 1, a - lo : b - lo] = e.imag
+        if not np.isfinite(X).all():
+            k = lo + int(np.flatnonzero(~np.isfinite(X).all(axis=0))[0])
+            raise AnalysisError(f"a load overflows double precision at t = {_t(problem, k):.6g} s of the time grid "
+                                "(exp(shift t) on a long record?); shorten the record or lower the shift")
         return X
 
     W = np.column_stack(cols) if cols else np.zeros((len(lam), 0), dtype=complex)
@@ -765,6 +771,8 @@ _NEGLIGIBLE = 1e-280  # |weight| below which a decayed coordinate is dropped (av
 #: step, several hundred BLAS multiply-adds; measured on the aluminium beam, 1-60 modes and 1-4 outputs, the
 #: block kernel was 1.0-5.5x faster (the full fields, hundreds of columns, stay with the recurrence).
 BLOCK_COST = 400
+#: Longest block (steps) of the block kernel; coarser decimations take the per-coordinate recurrence.
+MAX_BLOCK = 4096
 
 
 def _block(width: int, least: int) -> int:
@@ -835,9 +843,11 @@ def _load_rates(problem: Problem, every: int) -> np.ndarray:
 
 def _use_blocks(kernel: str, m: int, n_cols: int, n_seq: int, every: int) -> bool:
     """Whether the block kernel is the cheaper way through the forced span (``kernel="auto"``)."""
+    L = block_length(every)
+    if L > MAX_BLOCK:  # a coarse decimation: blocks this long would make a large working set (P L x m)
+        return False
     if kernel != "auto":
         return kernel == "block"
-    L = block_length(every)
     cost = n_seq * n_cols * (L // every) + 2 * m * (n_seq + n_cols)  # multiply-adds per step
     return cost <= BLOCK_COST * m
 

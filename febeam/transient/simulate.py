@@ -77,8 +77,6 @@ def _as_method(method: str | Integrator) -> Integrator:
     raise AnalysisError(f"method must be a name or an Integrator instance, got {method!r}")
 
 
-
-
 def simulate(
     system: LinearSystem,
     loads: Any,
@@ -156,7 +154,8 @@ def simulate(
     rows = (grid.n - 1) // every + 1
     # What will be held: the returned samples (times, loads, outputs, fields) and, for the step-by-step
     # methods, the grid, the sampled loads and their working arrays at every step.
-    held = rows * (2 + len(tuple(outputs)) + (3 * system.n_dof if field else 0)) + (0 if exact else GRID_ARRAYS * grid.n)
+    per_row = 2 + len(tuple(outputs)) + (3 * system.n_dof if field else 0)
+    held = rows * per_row + (0 if exact else GRID_ARRAYS * grid.n)
     budget.require_memory("duration / dt", f"{grid.end - grid.t0:g} s / {grid.dt:g} s", budget.FLOAT * held,
                           f"{rows:.3g} returned samples" + ("" if exact else f" of {grid.n:.3g} time steps"))
     t_out = grid.times(0, None, every)
@@ -183,8 +182,8 @@ def simulate(
     B = np.column_stack(cols)
     if shift:
         sigs = [T_inverse(g, shift) for g in sigs]
-    for g in sigs:
-        g(np.array([grid.t0, grid.end]))  # a signal that overflows on the grid does so at an end: refused here
+    for g in sigs:  # an overflow at the grid's ends is refused before any work (the exact method checks
+        g(np.array([grid.t0, grid.end]))  # every chunk it samples, the others sample every step below)
     if exact:  # sampled a chunk at a time where needed (the returned samples at least)
         t, G = grid, None
     else:
