@@ -21,8 +21,10 @@ product and which is solved by a parallel prefix scan (log2 of the blocks vector
 multiplying by :math:`\mu^{L d}`, :math:`|\mu| \le 1` for decaying coordinates: no growth of
 round-off).  Every power is :math:`e^{\lambda_j h k}` evaluated directly, never a repeated product.
 Only the returned samples (every ``every``-th) are formed: the Toeplitz matrices keep their
-columns only.  Cost per step: :math:`P (L / \text{every}) n_c + 2 m (P + n_c)` real
-multiply-adds, memory: the outputs plus a working set of a few times ``CHUNK_STEPS`` P values.
+columns only (L is a multiple of ``every``, so every block has its returned samples at the same
+places).  Cost per step, for :math:`n_c` outputs: :math:`P\,n_c L/\text{every} + 2m(P + n_c/\text{every})`
+real multiply-adds in BLAS products; memory: the outputs plus a working set of a few times
+:data:`CHUNK_STEPS` x P values.
 """
 
 from __future__ import annotations

@@ -153,8 +153,11 @@ class UniformGrid:
         return self.t0 + self.dt * k
 
     def times(self, lo: int = 0, hi: int | None = None, step: int = 1) -> np.ndarray:
-        """Times [s] of the samples ``lo, lo + step, ... < hi`` (default: all)."""
-        return self.t0 + self.dt * np.arange(lo, self.n if hi is None else hi, step)
+        """Times [s] of the samples ``lo, lo + step, ... < hi`` (default: all): ``t0 + dt k``, made in place."""
+        t = np.arange(lo, self.n if hi is None else hi, step, dtype=float)  # whole numbers: exact
+        t *= self.dt
+        t += self.t0
+        return t
 
     def __array__(self, dtype: Any = None, copy: Any = None) -> np.ndarray:
         if copy is False:

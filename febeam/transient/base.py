@@ -57,6 +57,10 @@ def transformed_system(system: LinearSystem, omega: float) -> LinearSystem:
                         mesh=system.mesh, name=f"{system.name} (z, Omega={omega:g})")
 
 
+#: Rows of the loads' samples formed per pass of :meth:`Problem.samples`.
+SAMPLE_ROWS = 1 << 16
+
+
 @dataclass(frozen=True, eq=False)
 class Problem:
     """A linear transient problem on a uniform time grid.
@@ -126,10 +130,11 @@ class Problem:
         if key in self._memo:
             return self._memo[key]
         grid = self.t if isinstance(self.t, UniformGrid) else None
-        t = None if grid else self.times(lo, hi, step)
         G = np.empty((len(range(*key)), len(self.signals)))
-        for j, g in enumerate(self.signals):
-            G[:, j] = g.on_grid(grid, lo, key[1], step) if grid else g(t)
+        for r in range(0, len(G), SAMPLE_ROWS):  # a chunk of rows at a time: no temporary of G's length
+            a, b = lo + r * step, min(lo + (r + SAMPLE_ROWS) * step, key[1])
+            for j, g in enumerate(self.signals):
+                G[r : r + SAMPLE_ROWS, j] = g.on_grid(grid, a, b, step) if grid else g(self.times(a, b, step))
         if key[:2] == (0, self.n_t):
             self._memo[key] = G
         return G
