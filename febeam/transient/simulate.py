@@ -123,7 +123,9 @@ def simulate(
         Return every ``decimate``-th sample only (times ``t[::decimate]``);
         the integration still steps at the grid's dt, so the returned samples
         are those of the full run.  The exact method then also holds only the
-        returned samples in memory.  Default: the integrator's own setting
+        returned samples in memory (24 bytes each for one load and one output,
+        plus a fixed working set, when ``t`` is a lazy grid: no array of the
+        grid's length is made).  Default: the integrator's own setting
         (``ExactModal(decimate=...)``), else 1.
     progress : str
         Label of the progress bar (drawn only on a terminal).
