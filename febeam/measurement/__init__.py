@@ -8,26 +8,72 @@ every clipped sample and the quantisation step; :mod:`.processing` holds the
 named steps from the record to the target FRF (the paper's preset and the
 recommended one), and :func:`usable_record` the length of record worth
 transforming.
+
+The names below are loaded on first use (PEP 562 ``__getattr__``), as in
+:mod:`febeam`: reading a model file's ``[measurement]`` table needs only the
+chain's description (:mod:`.chain`, :mod:`.config`), not the filters, the
+resampler and the FRF processing that a measurement runs.
 """
 
-from .acquisition import Acquisition
-from .adc import Digitised, digitise
-from .antialias import Resampler, design_resampler
-from .chain import MeasurementChain
-from .config import measurement_from_dict
-from .measure import measure
-from .noise import WhiteNoise
-from .presets import PRESETS, best_processing, paper_processing
-from .processing import (BandPass, GateForce, IntegrateVelocity, Processed, Processing, SelectBand,
-                         TargetTransform, Truncate, transfer_function)
-from .record import Channel, MeasuredRecord
-from .sensors import Sensor, force_sensor, vibrometer
-from .usable import usable_record
+from __future__ import annotations
 
-__all__ = [
-    "Acquisition", "BandPass", "Channel", "Digitised", "GateForce", "IntegrateVelocity", "MeasuredRecord",
-    "MeasurementChain", "PRESETS", "Processed", "Processing", "Resampler", "SelectBand", "Sensor",
-    "TargetTransform", "Truncate", "WhiteNoise", "best_processing", "design_resampler", "digitise",
-    "force_sensor", "measure", "measurement_from_dict", "paper_processing", "transfer_function",
-    "usable_record", "vibrometer",
-]
+import importlib
+import sys
+import types
+
+# public name -> the module that defines it (relative to this package)
+_LAZY = {
+    "Acquisition": ".acquisition",
+    **dict.fromkeys(("Digitised", "digitise"), ".adc"),
+    **dict.fromkeys(("Resampler", "design_resampler"), ".antialias"),
+    "MeasurementChain": ".chain",
+    "measurement_from_dict": ".config",
+    "measure": ".measure",
+    "WhiteNoise": ".noise",
+    **dict.fromkeys(("PRESETS", "best_processing", "paper_processing"), ".presets"),
+    **dict.fromkeys(("BandPass", "GateForce", "IntegrateVelocity", "Processed", "Processing", "SelectBand",
+                     "TargetTransform", "Truncate", "transfer_function"), ".processing"),
+    **dict.fromkeys(("Channel", "MeasuredRecord"), ".record"),
+    **dict.fromkeys(("Sensor", "force_sensor", "vibrometer"), ".sensors"),
+    "usable_record": ".usable",
+}
+
+#: Modules of this package reachable as attributes (``febeam.measurement.processing``) without an explicit import.
+_SUBMODULES = ("acquisition", "adc", "antialias", "chain", "config", "measure", "noise", "presets", "processing",
+               "record", "sensors", "usable")
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str):
+    """Load a public name or a module of this package on first access (PEP 562)."""
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f".{name}", __name__)
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # later look-ups are plain attribute reads
+    return value
+
+
+def __dir__() -> list[str]:
+    """The names of the package, loaded or not."""
+    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))
+
+
+class _Package(types.ModuleType):
+    """This package's module type: the function :func:`measure` keeps its name when its module is imported.
+
+    The import system binds every imported submodule as an attribute of its package, so importing
+    ``febeam.measurement.measure`` (the module) before the name ``measure`` was first looked up would
+    hide the function behind the module of the same name.
+    """
+
+    def __setattr__(self, name: str, value) -> None:
+        if name == "measure" and isinstance(value, types.ModuleType):
+            value = value.measure
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

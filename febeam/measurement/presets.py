@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
-from .processing import GateForce, IntegrateVelocity, Processing, SelectBand, TargetTransform, Truncate
+from typing import TYPE_CHECKING
 
+if TYPE_CHECKING:
+    from .processing import Processing
+
+#: The preset names, which a model file's ``[measurement] processing`` and :class:`MeasurementChain` accept;
+#: checking a name does not import the processing steps.
 PRESETS = ("paper", "best")
 
 
@@ -16,6 +21,8 @@ def paper_processing(drift: str = "linear") -> Processing:
         Drift handling of the integration (:class:`IntegrateVelocity`); the
         paper does not say, a linear detrend is assumed.
     """
+    from .processing import IntegrateVelocity, Processing, TargetTransform
+
     return Processing((IntegrateVelocity(drift), TargetTransform()), "paper")
 
 
@@ -38,6 +45,8 @@ def best_processing(gate: float | None = None, stop: float | None = None,
     -----
     A step whose parameter is None is left out (and absent from the steps list).
     """
+    from .processing import GateForce, Processing, SelectBand, TargetTransform, Truncate
+
     steps = []
     if gate is not None:
         steps.append(GateForce(gate))
