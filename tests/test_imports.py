@@ -15,6 +15,16 @@ HEAVY = ("matplotlib", "rerun", "scipy.signal", "scipy.stats", "meshio", "h5py",
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 
+#: What `febeam poles` and `febeam modes` must not run: the presentation and signal libraries, scipy's
+#: optimisers, febeam's transient, frequency-domain and measurement-processing code, and numpy's test
+#: and Fortran-wrapping tools (named by a module their code imports: scipy's copy of the numpy namespace
+#: may hold `numpy.testing` as a module not yet loaded).
+UNUSED_BY_MODAL_COMMANDS = (*HEAVY, "scipy.optimize", "febeam.transient", "febeam.frequency", "febeam.viz",
+                            "febeam.io", "febeam.experiment", "febeam.excitation", "febeam.measurement.processing",
+                            "febeam.measurement.measure", "febeam.measurement.antialias", "numpy.testing._private.utils",
+                            "unittest", "numpy.f2py.crackfortran", "numpy.polynomial.polynomial")
+
+
 def _loaded_after(code: str, names: tuple[str, ...] = HEAVY) -> list[str]:
     """The modules among ``names`` imported by a fresh interpreter that runs ``code``."""
     probe = f"{code}\nimport json, sys\nprint(json.dumps([m for m in {names!r} if m in sys.modules]))"
@@ -31,6 +41,29 @@ def test_poles_command_loads_no_presentation_or_signal_library():
             "import io, contextlib\nwith contextlib.redirect_stdout(io.StringIO()):\n"
             "    assert main(['poles', 'models/acrylic.toml']) == 0")
     assert _loaded_after(code) == []
+
+
+@pytest.mark.parametrize("command", ["poles", "modes"])
+@pytest.mark.parametrize("model", ["acrylic", "aluminium"])
+def test_modal_commands_run_only_what_they_use(command, model):
+    # both shipped models have a [measurement] table: it is read and checked, but not processed
+    code = ("import sys\nfrom febeam.cli.main import main\n"
+            "import io, contextlib\nwith contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    assert main([{command!r}, {str(MODELS / (model + '.toml'))!r}]) == 0")
+    assert _loaded_after(code, UNUSED_BY_MODAL_COMMANDS) == []
+
+
+def test_numpy_submodules_deferred_by_the_command_still_work():
+    code = ("import io, contextlib\nfrom febeam.cli.main import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    assert main(['poles', {str(MODELS / 'acrylic.toml')!r}]) == 0\n"
+            "import numpy as np\n"
+            "np.testing.assert_allclose(np.polynomial.Polynomial([1.0, 2.0])(3.0), 7.0)\n"
+            "from numpy.testing import assert_array_equal\n"
+            "import numpy.polynomial.chebyshev as cheb\n"
+            "assert cheb.chebval(0.5, [0.0, 1.0]) == 0.5\n"
+            "import numpy.f2py\nassert callable(numpy.f2py.run_main)")
+    assert "numpy.testing._private.utils" in _loaded_after(code, ("numpy.testing._private.utils",))
 
 
 def test_measurement_chain_is_read_without_the_processing():

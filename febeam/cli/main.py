@@ -24,6 +24,7 @@ import warnings
 import zipfile
 
 from ..errors import FebeamError
+from ._lazy_numpy import defer as defer_numpy_submodules
 
 #: Exit code when stdout was closed by the reader: 128 + SIGPIPE (13).
 BROKEN_PIPE = 141
@@ -125,6 +126,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(argv: list[str] | None) -> int:
+    defer_numpy_submodules()  # before a subcommand's module imports scipy
     parser = build_parser(sys.argv[1:] if argv is None else argv)
     try:
         args = parser.parse_args(argv)

@@ -1,12 +1,12 @@
 """Benchmark: wall time of the main commands, each run as a fresh subprocess.
 
 Run ``python validation/benchmarks/cli_speed.py [--quick] [--root DIR] [--repeats N]``.  Times
-``febeam poles``, ``febeam sweep`` and ``febeam run`` on the shipped models (the import of the package
-included, as a user sees it) and prints the median of N runs (default 5; ``--quick``: 2) with the
-load average of the machine, which the numbers depend on.  ``--baseline DIR`` points at another
-checkout of febeam (an older commit, say, from ``git archive``): its runs alternate with this
-checkout's, so that both see the same load, and the ratio is printed.  A fresh interpreter per run:
-nothing is warm but the operating system's file cache.
+``febeam poles`` (acrylic and aluminium), ``febeam modes``, ``febeam sweep`` and ``febeam run`` on the
+shipped models (the import of the package included, as a user sees it) and prints the median of N
+runs (default 5; ``--quick``: 2) with the load average of the machine, which the numbers depend on.
+``--baseline DIR`` points at another checkout of febeam (an older commit, say, from ``git archive``):
+its runs alternate with this checkout's, so that both see the same load, and the ratio is printed.
+A fresh interpreter per run: nothing is warm but the operating system's file cache.
 """
 
 from __future__ import annotations
@@ -27,6 +27,8 @@ def commands(out: str) -> dict[str, list[str]]:
     """The timed command lines (after ``python -m febeam``), by name."""
     return {
         "poles": ["poles", "models/acrylic.toml"],
+        "poles-al": ["poles", "models/aluminium.toml"],
+        "modes": ["modes", "models/acrylic.toml"],
         "sweep": ["sweep", "models/two_dof.toml"],
         "run": ["run", "models/acrylic.toml", "--out", out, "--force"],
     }
@@ -52,7 +54,7 @@ def main(argv=None) -> int:
     p.add_argument("--repeats", type=int, help="runs per command (default 5, --quick 2)")
     p.add_argument("--root", type=Path, default=ROOT, help="febeam checkout to time (default: this one)")
     p.add_argument("--baseline", type=Path, help="another febeam checkout, timed alternately with --root")
-    p.add_argument("--only", action="append", choices=("poles", "sweep", "run"), help="time only these commands")
+    p.add_argument("--only", action="append", choices=tuple(commands("")), help="time only these commands")
     a = p.parse_args(argv)
     repeats = a.repeats or (2 if a.quick else 5)
     roots = {"this": a.root} if a.baseline is None else {"baseline": a.baseline, "this": a.root}
