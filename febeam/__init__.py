@@ -11,8 +11,7 @@ reachable as an attribute as before.
 
 from __future__ import annotations
 
-import importlib
-
+from ._lazy import lazy_names
 from .errors import AnalysisError, ConvergenceError, FebeamError, ModelError, StabilityError
 
 __version__ = "0.1.0"
@@ -51,18 +50,4 @@ _SUBMODULES = ("cli", "errors", "excitation", "experiment", "frequency", "identi
 __all__ = ["FebeamError", "ModelError", "AnalysisError", "ConvergenceError", "StabilityError", *_LAZY]
 
 
-def __getattr__(name: str):
-    """Load a public name or a subpackage on first access (PEP 562)."""
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-    elif name in _SUBMODULES:
-        value = importlib.import_module(f".{name}", __name__)
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = value  # later look-ups are plain attribute reads
-    return value
-
-
-def __dir__() -> list[str]:
-    """The names of the package, loaded or not."""
-    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))
+__getattr__, __dir__ = lazy_names(globals(), _LAZY, _SUBMODULES)

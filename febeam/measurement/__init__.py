@@ -17,9 +17,10 @@ resampler and the FRF processing that a measurement runs.
 
 from __future__ import annotations
 
-import importlib
 import sys
 import types
+
+from .._lazy import lazy_names
 
 # public name -> the module that defines it (relative to this package)
 _LAZY = {
@@ -39,27 +40,13 @@ _LAZY = {
 }
 
 #: Modules of this package reachable as attributes (``febeam.measurement.processing``) without an explicit import.
-_SUBMODULES = ("acquisition", "adc", "antialias", "chain", "config", "measure", "noise", "presets", "processing",
-               "record", "sensors", "usable")
+_SUBMODULES = ("acquisition", "adc", "antialias", "chain", "config", "noise", "presets", "processing", "record",
+               "sensors", "usable")
 
 __all__ = sorted(_LAZY)
 
 
-def __getattr__(name: str):
-    """Load a public name or a module of this package on first access (PEP 562)."""
-    if name in _LAZY:
-        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
-    elif name in _SUBMODULES:
-        value = importlib.import_module(f".{name}", __name__)
-    else:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    globals()[name] = value  # later look-ups are plain attribute reads
-    return value
-
-
-def __dir__() -> list[str]:
-    """The names of the package, loaded or not."""
-    return sorted(set(globals()) | set(__all__) | set(_SUBMODULES))
+__getattr__, __dir__ = lazy_names(globals(), _LAZY, _SUBMODULES)
 
 
 class _Package(types.ModuleType):
