@@ -21,11 +21,21 @@ duration, restoring the previous setting on exit.  The cap comes from the enviro
 
 The thread count of a BLAS library is global to the process: the cap also applies to other Python
 threads while a febeam hot path runs.
+
+Idle OpenBLAS threads spin for about 2**28 cycles (~0.1 s) before they sleep, also right after the
+library loads: numpy and scipy each load their own OpenBLAS, so a process burns ~0.2 s of CPU in
+threads that have nothing to do (on a 2-core machine, as long as ``febeam poles`` computes).  The
+``febeam`` command therefore calls :func:`short_idle_spin` before it imports numpy: the idle threads
+sleep at once (``OPENBLAS_THREAD_TIMEOUT``, OpenBLAS's minimum 4, 2**4 cycles).  The number of
+threads, and what each computes, stay as they were; a parallel block wakes its threads from sleep
+instead of from a spin, which costs microseconds against the milliseconds of the dense blocks
+(:data:`DENSE_PARALLEL` rows and up) that febeam lets run in parallel.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -33,6 +43,8 @@ from .errors import AnalysisError
 
 ENV = "FEBEAM_BLAS_THREADS"
 DENSE_PARALLEL = 1000  # rows of a dense factorisation from which more BLAS threads can pay off
+IDLE_SPIN_ENV = "OPENBLAS_THREAD_TIMEOUT"  # read by OpenBLAS when it loads: idle threads spin 2**value cycles
+IDLE_SPIN = "4"  # OpenBLAS's minimum (its default is 28)
 
 _controller = None
 
@@ -95,6 +107,26 @@ def thread_limit(n_dense: int = 0) -> int | None:
     if value < 1:
         raise AnalysisError(f"{ENV} must be 'auto', 'off' or a positive integer, got {os.environ[ENV]!r}")
     return value
+
+
+def short_idle_spin() -> bool:
+    """Let OpenBLAS's idle threads sleep at once instead of spinning ~0.1 s, for a process about to load numpy.
+
+    Sets ``OPENBLAS_THREAD_TIMEOUT`` to :data:`IDLE_SPIN` unless it is set already, ``FEBEAM_BLAS_THREADS``
+    is ``off`` (febeam then leaves the BLAS threads alone) or numpy is loaded (its OpenBLAS has read the
+    environment; setting it then would reach only child processes).  Child processes inherit it.
+
+    Returns
+    -------
+    bool
+        True when the variable was set.
+    """
+    if IDLE_SPIN_ENV in os.environ or "numpy" in sys.modules:
+        return False
+    if os.environ.get(ENV, "auto").strip().lower() == "off":
+        return False
+    os.environ[IDLE_SPIN_ENV] = IDLE_SPIN
+    return True
 
 
 @contextmanager

@@ -3,7 +3,11 @@ threadpoolctl.threadpool_info, which asks each loaded BLAS library)."""
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -82,3 +86,49 @@ def test_bad_setting_is_named(monkeypatch, value):
     monkeypatch.setenv(ENV, value)
     with pytest.raises(AnalysisError, match=f"{ENV} must be 'auto', 'off' or a positive integer, got '{value}'"):
         thread_limit()
+
+
+# ----------------------------------------------------------------- idle threads of the command line
+_PROBE = """
+import contextlib, io, json, os, sys
+from threadpoolctl import threadpool_info
+from febeam.cli.main import main
+with contextlib.redirect_stdout(io.StringIO()):
+    assert main(["poles", sys.argv[1]]) == 0
+print(json.dumps([os.environ.get("OPENBLAS_THREAD_TIMEOUT"),
+                  sorted(lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas")]))
+"""
+
+
+def _command_blas(env: dict) -> tuple[str | None, list[int]]:
+    """OPENBLAS_THREAD_TIMEOUT and the BLAS thread counts after ``febeam poles`` in a fresh interpreter."""
+    model = Path(__file__).resolve().parents[1] / "models" / "acrylic.toml"
+    done = subprocess.run([sys.executable, "-c", _PROBE, str(model)], capture_output=True, text=True, env=env,
+                          check=True)
+    return tuple(json.loads(done.stdout.splitlines()[-1]))
+
+
+def _clean_env(**extra) -> dict:
+    env = {k: v for k, v in os.environ.items() if k not in (threads.IDLE_SPIN_ENV, ENV)}
+    return {**env, **extra}
+
+
+def test_the_command_lets_idle_blas_threads_sleep_and_keeps_their_number():
+    plain = subprocess.run([sys.executable, "-c", "import json, scipy.linalg\nfrom threadpoolctl import threadpool_info\n"
+                            "print(json.dumps(sorted(lib['num_threads'] for lib in threadpool_info() "
+                            "if lib['user_api'] == 'blas')))"],
+                           capture_output=True, text=True, env=_clean_env(), check=True)
+    timeout, counts = _command_blas(_clean_env())
+    assert timeout == threads.IDLE_SPIN
+    assert counts == json.loads(plain.stdout)  # as many threads as without the setting
+
+
+def test_the_users_setting_and_off_are_respected():
+    assert _command_blas(_clean_env(OPENBLAS_THREAD_TIMEOUT="12"))[0] == "12"
+    assert _command_blas(_clean_env(FEBEAM_BLAS_THREADS="off"))[0] is None
+
+
+def test_short_idle_spin_does_nothing_once_numpy_is_loaded(monkeypatch):
+    monkeypatch.delenv(threads.IDLE_SPIN_ENV, raising=False)
+    assert not threads.short_idle_spin()  # this process has loaded numpy: its OpenBLAS read the environment
+    assert threads.IDLE_SPIN_ENV not in os.environ

@@ -24,6 +24,7 @@ import warnings
 import zipfile
 
 from ..errors import FebeamError
+from ..threads import short_idle_spin
 from ._lazy_numpy import defer as defer_numpy_submodules
 
 #: Exit code when stdout was closed by the reader: 128 + SIGPIPE (13).
@@ -126,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _run(argv: list[str] | None) -> int:
+    short_idle_spin()  # before numpy loads its OpenBLAS
     defer_numpy_submodules()  # before a subcommand's module imports scipy
     parser = build_parser(sys.argv[1:] if argv is None else argv)
     try:
