@@ -5,7 +5,7 @@ Every scipy subpackage imports ``scipy._lib._array_api``, whose copy of the nump
 lists; numpy answers that for a submodule by importing it.  So ``import scipy.linalg`` also
 imports ``numpy.f2py`` (the Fortran wrapper generator), ``numpy.testing`` (and unittest),
 ``numpy.polynomial`` and ``numpy.ctypeslib``: about half the time of ``scipy._lib._util`` and a
-quarter of what scipy's sparse eigensolvers take to import after numpy
+quarter to a third of what scipy's sparse eigensolvers take to import after numpy
 (``validation/benchmarks/import_cost.py`` measures it), for modules that no febeam command uses.
 
 :func:`defer` binds each of them on numpy, before scipy is imported, as a module whose code
