@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -12,10 +13,21 @@ import febeam
 
 HEAVY = ("matplotlib", "rerun", "scipy.signal", "scipy.stats", "meshio", "h5py", "pyuff")
 
+MODELS = Path(__file__).resolve().parents[1] / "models"
 
-def _loaded_after(code: str) -> list[str]:
-    """The HEAVY modules imported by a fresh interpreter that runs ``code``."""
-    probe = f"{code}\nimport json, sys\nprint(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))"
+#: What `febeam poles` and `febeam modes` must not run: the presentation and signal libraries, scipy's
+#: optimisers, febeam's transient, frequency-domain and measurement-processing code, and numpy's test
+#: and Fortran-wrapping tools (named by a module their code imports: scipy's copy of the numpy namespace
+#: may hold `numpy.testing` as a module not yet loaded).
+UNUSED_BY_MODAL_COMMANDS = (*HEAVY, "scipy.optimize", "febeam.transient", "febeam.frequency", "febeam.viz",
+                            "febeam.io", "febeam.experiment", "febeam.excitation", "febeam.measurement.processing",
+                            "febeam.measurement.measure", "febeam.measurement.antialias", "numpy.testing._private.utils",
+                            "unittest", "numpy.f2py.crackfortran", "numpy.polynomial.polynomial")
+
+
+def _loaded_after(code: str, names: tuple[str, ...] = HEAVY) -> list[str]:
+    """The modules among ``names`` imported by a fresh interpreter that runs ``code``."""
+    probe = f"{code}\nimport json, sys\nprint(json.dumps([m for m in {names!r} if m in sys.modules]))"
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
     return json.loads(done.stdout.splitlines()[-1])
 
@@ -29,6 +41,55 @@ def test_poles_command_loads_no_presentation_or_signal_library():
             "import io, contextlib\nwith contextlib.redirect_stdout(io.StringIO()):\n"
             "    assert main(['poles', 'models/acrylic.toml']) == 0")
     assert _loaded_after(code) == []
+
+
+@pytest.mark.parametrize("command", ["poles", "modes"])
+@pytest.mark.parametrize("model", ["acrylic", "aluminium"])
+def test_modal_commands_run_only_what_they_use(command, model):
+    # both shipped models have a [measurement] table: it is read and checked, but not processed
+    code = ("import sys\nfrom febeam.cli.main import main\n"
+            "import io, contextlib\nwith contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    assert main([{command!r}, {str(MODELS / (model + '.toml'))!r}]) == 0")
+    assert _loaded_after(code, UNUSED_BY_MODAL_COMMANDS) == []
+
+
+def test_numpy_submodules_deferred_by_the_command_still_work():
+    code = ("import io, contextlib\nfrom febeam.cli.main import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()):\n"
+            f"    assert main(['poles', {str(MODELS / 'acrylic.toml')!r}]) == 0\n"
+            "import numpy as np\n"
+            "np.testing.assert_allclose(np.polynomial.Polynomial([1.0, 2.0])(3.0), 7.0)\n"
+            "from numpy.testing import assert_array_equal\n"
+            "import numpy.polynomial.chebyshev as cheb\n"
+            "assert cheb.chebval(0.5, [0.0, 1.0]) == 0.5\n"
+            "import numpy.f2py\nassert callable(numpy.f2py.run_main)")
+    assert "numpy.testing._private.utils" in _loaded_after(code, ("numpy.testing._private.utils",))
+
+
+def test_measurement_chain_is_read_without_the_processing():
+    code = "from febeam.measurement.config import measurement_from_dict"
+    names = ("febeam.measurement.processing", "febeam.measurement.measure", "febeam.measurement.antialias",
+             "febeam.frequency", "scipy.signal")
+    assert _loaded_after(code, names) == []
+
+
+@pytest.mark.parametrize("first", ["import febeam.measurement.measure", "from febeam.measurement.measure import _noise",
+                                   "import febeam.measurement"])
+def test_measure_is_the_function_whatever_is_imported_first(first):
+    code = (f"{first}\nimport types\nfrom febeam.measurement import measure\nimport febeam.measurement as m\n"
+            "assert isinstance(measure, types.FunctionType) and m.measure is measure, (measure, m.measure)")
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_every_measurement_name_resolves():
+    import febeam.measurement as m
+
+    for name in m.__all__:
+        assert getattr(m, name) is not None, name
+    assert set(m.__all__) <= set(dir(m))
+    assert m.processing.Processing is m.Processing and m.presets.best_processing is m.best_processing
+    with pytest.raises(AttributeError, match="no_such_name"):
+        m.no_such_name  # noqa: B018
 
 
 def test_every_public_name_and_subpackage_resolves():
