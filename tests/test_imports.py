@@ -13,9 +13,9 @@ import febeam
 HEAVY = ("matplotlib", "rerun", "scipy.signal", "scipy.stats", "meshio", "h5py", "pyuff")
 
 
-def _loaded_after(code: str) -> list[str]:
-    """The HEAVY modules imported by a fresh interpreter that runs ``code``."""
-    probe = f"{code}\nimport json, sys\nprint(json.dumps([m for m in {HEAVY!r} if m in sys.modules]))"
+def _loaded_after(code: str, heavy: tuple[str, ...] = HEAVY) -> list[str]:
+    """The ``heavy`` modules imported by a fresh interpreter that runs ``code``."""
+    probe = f"{code}\nimport json, sys\nprint(json.dumps([m for m in {heavy!r} if m in sys.modules]))"
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
     return json.loads(done.stdout.splitlines()[-1])
 
@@ -29,6 +29,18 @@ def test_poles_command_loads_no_presentation_or_signal_library():
             "import io, contextlib\nwith contextlib.redirect_stdout(io.StringIO()):\n"
             "    assert main(['poles', 'models/acrylic.toml']) == 0")
     assert _loaded_after(code) == []
+
+
+def test_run_path_writers_and_the_half_power_q_eff_load_no_optimizer_signal_or_presentation_library():
+    # scipy.optimize alone takes most of a second: a run's Q_eff (half-power, checked against the burst's record
+    # bound, whose constant is found by root finding) must not need it, nor must the modules that write its files
+    code = ("import numpy as np\n"
+            "import febeam.cli.run, febeam.io.records, febeam.viz.export, febeam.viz.xdmf\n"
+            "from febeam.frequency.qeff import half_power\n"
+            "w = np.linspace(90.0, 110.0, 2001)\n"
+            "q = half_power(w, 1 / np.abs(100.0**2 - w**2 + 2j * 0.01 * 100.0 * w), record_length=10.0)\n"
+            "assert abs(q.q_eff - 50.0) < 0.1 and q.resolved, q")
+    assert _loaded_after(code, HEAVY + ("scipy.optimize",)) == []
 
 
 def test_every_public_name_and_subpackage_resolves():

@@ -38,6 +38,14 @@ def test_burst_bound_is_the_half_power_width_of_a_constant_amplitude_record():
     assert th.record_limit_divisor("burst") == pytest.approx(4 * 1.39156, abs=1e-4)
 
 
+def test_burst_divisor_is_four_sinc_half_power_points_to_the_last_bit():
+    # the constant is derived at run time (Newton's iteration): against an independent bracketing root finder
+    x_h = brentq(lambda x: math.sin(x) / x - 1 / math.sqrt(2), 0.5, 3.0, xtol=1e-15, rtol=8.9e-16)
+    assert th.record_limit_divisor("burst") / 4 == pytest.approx(x_h, rel=1e-15)
+    x = th.record_limit_divisor("burst") / 4
+    assert abs(math.sin(x) / x - 1 / math.sqrt(2)) <= 2.3e-16
+
+
 def test_sweep_bound_is_the_half_power_width_of_one_bin_per_driven_run():
     def bin_amplitude(w0):
         # undamped z driven from rest by sin(w0 t): closed form, and its limit at resonance

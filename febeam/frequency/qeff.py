@@ -40,8 +40,6 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
-import scipy.signal
 
 from .. import _checks
 from ..errors import AnalysisError
@@ -458,6 +456,8 @@ def parametric(omega, response, *, record_length: float | None = None, search=No
         width = max(float(ws[-1] - ws[0]), 2 * _grid_step(w, k))
         zeta0 = min(max(width / (4 * wp0), 1e-6), 0.3)
         A0 = a[k] * 2 * zeta0 * wp0**2
+        import scipy.optimize  # here: the half-power estimate (the default) does without it
+
         res = scipy.optimize.least_squares(
             lambda p: (_model_abs(p, ws) - as_) / a[k],
             x0=[math.log(A0), wp0, zeta0],
@@ -716,6 +716,8 @@ def band_passed(t, load, response, band, omega_i: float = 0.0, *, order: int = 2
         raise AnalysisError(f"band must satisfy 0 < low < high < pi/dt = {math.pi / dt:.6g} rad/s, got {band!r}")
     order = _checks.count("order", order, 1, AnalysisError)
     omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
+    import scipy.signal  # here: only a general-damping run band-passes (its import takes about a second)
+
     sos = scipy.signal.butter(order, [lo, hi], "bandpass", fs=2 * math.pi / dt, output="sos")
     poles = np.concatenate([np.roots(s[3:]) for s in sos])
     sigma_f = float(np.min(-np.log(np.abs(poles)) / dt))

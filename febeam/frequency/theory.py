@@ -20,7 +20,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-import scipy.optimize
 
 from .. import _checks
 from ..errors import AnalysisError
@@ -221,6 +220,8 @@ def lobe_half_width(window, s: float = 0.0) -> float:
     hi = max(4.0, 2.0 * abs(s) + 4.0)
     while window(hi, s) > level:
         hi *= 2.0
+    import scipy.optimize  # here, not at import: it takes most of a second and the run's Q_eff needs none of it
+
     return float(scipy.optimize.brentq(lambda u: window(u, s) - level, 1e-9, hi, xtol=1e-13, rtol=1e-13))
 
 
@@ -285,8 +286,19 @@ RECORD_KINDS = ("burst", "sweep")
 
 @functools.lru_cache(maxsize=1)
 def _sinc_half_power() -> float:
-    """The x in (0, pi) with sin(x) / x = 1/sqrt(2) (about 1.39156)."""
-    return float(scipy.optimize.brentq(lambda x: np.sin(x) / x - 1 / _SQRT2, 0.5, 3.0, xtol=1e-15, rtol=1e-15))
+    """The x in (0, pi) with sin(x) / x = 1/sqrt(2) (about 1.39156).
+
+    Newton's iteration on g(x) = sin x - x / sqrt 2 (the same root, without the division), from
+    x = 1.4: g' = cos x - 1/sqrt 2 is about -0.53 there and g'' = -sin x keeps the iteration
+    monotone, so it converges quadratically in a handful of steps to the last bit.
+    """
+    x = 1.4
+    for _ in range(60):
+        step = (np.sin(x) - x / _SQRT2) / (np.cos(x) - 1 / _SQRT2)
+        x -= step
+        if abs(step) <= 4 * np.finfo(float).eps * x:
+            return float(x)
+    raise AssertionError("Newton's iteration for the sinc half-power point did not converge")  # pragma: no cover
 
 
 def record_limit_divisor(kind: str = "burst") -> float:
@@ -326,6 +338,8 @@ def record_limit_excess(kind: str = "burst") -> float:
     _checks.one_of("kind", kind, RECORD_KINDS, AnalysisError)
     if kind == "burst":
         return 1.0
+    import scipy.optimize
+
     best = scipy.optimize.minimize_scalar(record_half_width, bounds=(0.0, 6.0), method="bounded",
                                           options={"xatol": 1e-8})
     return record_half_width(0.0) / float(best.fun)
