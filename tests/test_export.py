@@ -178,3 +178,61 @@ def test_nodal_deflection_xdmf_round_trips_and_rejects_bad_input(tmp_path, canti
     with pytest.raises(AnalysisError, match="increasing"):
         write_nodal_deflection_xdmf(system, [("run", t[::-1], w, {})], tmp_path / "bad.xdmf")
     assert not (tmp_path / "bad.xdmf").exists() and not (tmp_path / "bad.txt").exists()
+
+
+@pytest.mark.parametrize("heavy", ["xml", "hdf5"])
+def test_xdmf_steps_hold_their_own_index_time_and_data_whatever_the_names(tmp_path, heavy):
+    """Every step of every series, parsed back: its name, its exact time, its slice or inline values.
+
+    Names and keys hold XML's special characters and printf/format directives (the steps are
+    written from one template); a one-step series has no later steps.
+    """
+    import xml.etree.ElementTree as ET
+
+    from febeam.viz.xdmf import XdmfSeries, read_xdmf_series, write_xdmf_series
+
+    if heavy == "hdf5":
+        pytest.importorskip("h5py")
+    rng = np.random.default_rng(3)
+    points = np.column_stack([np.linspace(0.0, 1.0, 4), np.zeros(4), np.zeros(4)])
+    lines = np.array([[0, 1], [1, 2], [2, 3]])
+    names = ['a & b <"c"> 100% %s %(k)s {0}', "one step", "third"]
+    runs = [XdmfSeries(names[0], np.cumsum(rng.uniform(0.1, 1.0, 7)) / 3, {"w%d": rng.normal(size=(7, 4)),
+                                                                           "v&<": rng.normal(size=(7, 4, 3))},
+                       {"omega_i": "1 & 2"}),
+            XdmfSeries(names[1], np.array([0.1]), {"w": rng.normal(size=(1, 4))}),
+            XdmfSeries(names[2], np.array([0.0, 1e-300, 0.1 + 0.2]), {"w": rng.normal(size=(3, 4))})]
+    path = write_xdmf_series(tmp_path / "s.xdmf", points, lines, runs, heavy=heavy)
+    domain = ET.parse(path).getroot().find("Domain")
+    for j, (coll, run) in enumerate(zip(domain.findall("Grid"), runs)):
+        assert coll.get("Name") == run.name
+        steps = coll.findall("Grid")
+        assert len(steps) == len(run.t)
+        for k, g in enumerate(steps):
+            assert g.get("Name") == (f"series_{j}_mesh" if k == 0 else f"series_{j}_step_{k}")
+            assert float(g.find("Time").get("Value")) == run.t[k]  # exact: written as repr
+            for att, (key, a) in zip(g.findall("Attribute"), run.point_data.items()):
+                item = att.find("DataItem")
+                assert att.get("Name") == key and item.get("Dimensions") == " ".join(map(str, a.shape[1:]))
+                if heavy == "hdf5":
+                    ref, _, sel = item.text.partition("|")
+                    assert ref == f"s.h5:/series_{j}/{key}" and sel.split(":")[0].split()[0] == str(k)
+                else:
+                    np.testing.assert_array_equal(np.array(item.text.split(), dtype=float), a[k].ravel())
+    _, _, back, _ = read_xdmf_series(path)
+    for run, s in zip(runs, back):
+        assert s.name == run.name and s.info == dict(run.info)
+        np.testing.assert_array_equal(s.t, run.t)
+        for key, a in run.point_data.items():
+            np.testing.assert_array_equal(s.point_data[key], a)
+
+
+def test_xdmf_refuses_names_xml_cannot_hold(tmp_path):
+    from febeam.viz.xdmf import XdmfSeries, write_xdmf_series
+
+    points, lines = np.zeros((2, 3)), np.array([[0, 1]])
+    for name, key in (("bad\x01name", "w"), ("ok", "w\x00")):
+        with pytest.raises(AnalysisError, match="control characters"):
+            write_xdmf_series(tmp_path / "x.xdmf", points, lines,
+                              [XdmfSeries(name, np.array([0.0, 1.0]), {key: np.zeros((2, 2))})], heavy="xml")
+    assert not list(tmp_path.iterdir())

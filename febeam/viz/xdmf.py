@@ -15,6 +15,7 @@ understands exactly what :func:`write_xdmf_series` writes.
 from __future__ import annotations
 
 import os
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -69,6 +70,10 @@ def _check(points: np.ndarray, lines: np.ndarray, series: Sequence[XdmfSeries]) 
     names = [s.name for s in series]
     if len(set(names)) != len(names):
         raise AnalysisError(f"series names must be unique, got {names}")
+    for what, text in [("series name", n) for n in names] + [("point data key", k) for s in series
+                                                              for k in s.point_data]:
+        if not isinstance(text, str) or _CONTROL.search(text):
+            raise AnalysisError(f"{what} {text!r} must be text without control characters (XML cannot hold them)")
     for s in series:
         t = np.asarray(s.t, dtype=float)
         if t.ndim != 1 or len(t) < 1 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
@@ -89,11 +94,11 @@ def _xml_text(a: np.ndarray) -> str:
         str(int(v)) for v in np.ravel(a))
 
 
-def _item(parent, a: np.ndarray, *, h5ref: str | None) -> ET.Element:
+def _item(parent, a: np.ndarray, *, h5ref: str | None, text: str | None = None) -> ET.Element:
     kind = "Float" if a.dtype.kind == "f" else "Int"
     d = ET.SubElement(parent, "DataItem", DataType=kind, Precision="8",
                       Dimensions=" ".join(str(n) for n in a.shape), Format="HDF" if h5ref else "XML")
-    d.text = h5ref if h5ref else _xml_text(a)
+    d.text = h5ref if h5ref else (_xml_text(a) if text is None else text)
     return d
 
 
@@ -110,6 +115,52 @@ def _slab(parent, full_shape: tuple[int, ...], k: int, h5ref: str) -> None:
     d = ET.SubElement(parent, "DataItem", DataType="Float", Precision="8", Dimensions=" ".join(map(str, rest)),
                       Format="HDF")
     d.text = h5ref + "|" + ":".join(" ".join(map(str, f)) for f in fields)
+
+
+def _step_content(grid, k, tk, data: Mapping[str, np.ndarray], h5name: str | None, j: int) -> None:
+    """The ``Time`` and ``Attribute`` children of step ``k`` (time ``tk`` [s]) of series ``j``.
+
+    ``k`` and ``tk`` may be the stand-ins of :func:`_later_steps` (strings); the inline data of
+    such a step is then the stand-in :data:`_FIELD`.
+    """
+    ET.SubElement(grid, "Time", Value=tk if isinstance(tk, str) else repr(float(tk)))
+    for key, a in data.items():
+        att = ET.SubElement(grid, "Attribute", Name=key, AttributeType="Vector" if a.ndim == 3 else "Scalar",
+                            Center="Node")
+        if h5name is not None:
+            _slab(att, a.shape, k, f"{h5name}:/series_{j}/{key}")
+        else:
+            _item(att, a[0], h5ref=None, text=_FIELD if isinstance(k, str) else _xml_text(a[k]))
+
+
+#: Stand-ins of a step's index, time and inline data in the template of :func:`_later_steps`: control
+#: characters, which XML text cannot hold (:func:`_check` refuses them in names and keys).
+_STEP, _TIME, _FIELD = "\x01k\x01", "\x01t\x01", "\x01data\x01"
+_CONTROL = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f]")
+
+
+def _later_steps(t: np.ndarray, data: Mapping[str, np.ndarray], h5name: str | None, j: int) -> str:
+    """The text of steps 1..n-1 of series ``j``, as ElementTree writes them (one element per line).
+
+    One step is built and serialised once, with stand-ins for its index, time and inline data, and
+    every step is that template filled in: the same text, byte for byte, as serialising each step
+    (3000 steps: milliseconds instead of about a second).
+    """
+    g = ET.Element("Grid", Name=f"series_{j}_step_{_STEP}", GridType="Uniform")
+    # an absolute path: a descendant search (//Grid[@Name=...]) makes ParaView quadratic in the steps
+    ET.SubElement(g, "xi:include", xpointer=f"xpointer(/Xdmf/Domain/Grid[{j + 1}]/Grid[1]"
+                                            "/*[self::Topology or self::Geometry])")
+    _step_content(g, _STEP, _TIME, data, h5name, j)
+    ET.indent(g, space="")
+    parts = (ET.tostring(g, encoding="unicode") + "\n").split("\x01")
+    fmt = "%s".join(p.replace("%", "%%") for p in parts[0::2])
+    slots = parts[1::2]
+    steps = range(1, len(t))
+    inline = iter([[_xml_text(a[k]) for k in steps] for a in data.values()] if h5name is None else [])
+    columns = {"k": [str(k) for k in steps], "t": [repr(x) for x in np.asarray(t[1:], dtype=float).tolist()]}
+    # the data stand-ins come in the order of the keys, one per attribute
+    out = [fmt % values for values in zip(*(columns[slot] if slot != "data" else next(inline) for slot in slots))]
+    return "".join(out)[:-1]
 
 
 def write_xdmf_series(path: str | os.PathLike, points: np.ndarray, lines: np.ndarray,
@@ -151,6 +202,8 @@ def write_xdmf_series(path: str | os.PathLike, points: np.ndarray, lines: np.nda
     lines = np.asarray(lines, dtype=np.int64)
     _check(points, lines, series)
     h5name = path.with_suffix(".h5").name
+    if _CONTROL.search(h5name):
+        raise AnalysisError(f"path {str(path)!r} must not hold control characters (XML cannot hold them)")
     if len(lines):
         cells, topo_type, per = lines, "Polyline", "2"
     else:  # a single mass: its points as vertices
@@ -161,6 +214,7 @@ def write_xdmf_series(path: str | os.PathLike, points: np.ndarray, lines: np.nda
     for key, value in (info or {}).items():
         ET.SubElement(domain, "Information", Name=str(key), Value=str(value))
     arrays: dict[str, np.ndarray] = {"/geometry": points, "/topology": cells}
+    steps: dict[str, str] = {}  # the placeholder element of each collection -> the text of its steps 1..n-1
     for j, s in enumerate(series):
         for key, value in s.info.items():  # in the domain: readers count a collection's children as its steps
             ET.SubElement(domain, "Information", Name=f"series_{j}.{key}", Value=str(value))
@@ -169,29 +223,23 @@ def write_xdmf_series(path: str | os.PathLike, points: np.ndarray, lines: np.nda
         data = {key: np.asarray(a, dtype=float) for key, a in s.point_data.items()}
         for key, a in data.items():
             arrays[f"/series_{j}/{key}"] = a
-        mesh_grid = f"series_{j}_mesh"
-        for k, tk in enumerate(t):
-            g = ET.SubElement(coll, "Grid", Name=mesh_grid if k == 0 else f"series_{j}_step_{k}", GridType="Uniform")
-            if k == 0:  # the first step holds the mesh; the others include it (XInclude, as ParaView reads it)
-                topo = ET.SubElement(g, "Topology", TopologyType=topo_type, NodesPerElement=per,
-                                     NumberOfElements=str(len(cells)))
-                _item(topo, cells, h5ref=f"{h5name}:/topology" if use_h5 else None)
-                geo = ET.SubElement(g, "Geometry", GeometryType="XYZ")
-                _item(geo, points, h5ref=f"{h5name}:/geometry" if use_h5 else None)
-            else:
-                # an absolute path: a descendant search (//Grid[@Name=...]) makes ParaView quadratic in the steps
-                ET.SubElement(g, "xi:include", xpointer=f"xpointer(/Xdmf/Domain/Grid[{j + 1}]/Grid[1]"
-                                                        "/*[self::Topology or self::Geometry])")
-            ET.SubElement(g, "Time", Value=repr(float(tk)))
-            for key, a in data.items():
-                att = ET.SubElement(g, "Attribute", Name=key, AttributeType="Vector" if a.ndim == 3 else "Scalar",
-                                    Center="Node")
-                if use_h5:
-                    _slab(att, a.shape, k, f"{h5name}:/series_{j}/{key}")
-                else:
-                    _item(att, a[k], h5ref=None)
+        # the first step holds the mesh; the others include it (XInclude, as ParaView reads it)
+        g = ET.SubElement(coll, "Grid", Name=f"series_{j}_mesh", GridType="Uniform")
+        topo = ET.SubElement(g, "Topology", TopologyType=topo_type, NodesPerElement=per,
+                             NumberOfElements=str(len(cells)))
+        _item(topo, cells, h5ref=f"{h5name}:/topology" if use_h5 else None)
+        geo = ET.SubElement(g, "Geometry", GeometryType="XYZ")
+        _item(geo, points, h5ref=f"{h5name}:/geometry" if use_h5 else None)
+        _step_content(g, 0, t[0], data, h5name if use_h5 else None, j)
+        if len(t) > 1:
+            tag = f"febeam-steps-{j}"
+            ET.SubElement(coll, tag)
+            steps[f"<{tag} />"] = _later_steps(t, data, h5name if use_h5 else None, j)
     ET.indent(root, space="")  # one element per line, no indentation (files of thousands of steps)
-    text = '<?xml version="1.0"?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n' + ET.tostring(root, encoding="unicode")
+    text = ET.tostring(root, encoding="unicode")
+    for placeholder, body in steps.items():
+        text = text.replace(placeholder, body, 1)
+    text = '<?xml version="1.0"?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n' + text
 
     if use_h5:
         import h5py
