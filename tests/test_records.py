@@ -103,6 +103,34 @@ def test_several_records_in_one_npz_and_choice_by_omega_i(tmp_path):
         write_records(tmp_path / "runs.csv", recs)
 
 
+def test_npz_deflates_only_the_columns_that_pay_and_reads_as_numpy_and_old_files_do(tmp_path):
+    rng = np.random.default_rng(7)
+    n = 50_000
+    t = np.linspace(0.0, 5.0, n)
+    load = np.where(t < 0.2, np.sin(300 * t), 0.0)  # a burst, then zeros
+    noise = rng.normal(size=n)  # float64 mantissas: incompressible
+    recs = [Record(t=t, channels={"load": load * k, "response": noise * k}, units={"load": "N", "response": "m"},
+                   omega_i=float(k), meta={"model": "m"}) for k in (1, 2)]
+    path = write_records(tmp_path / "r.npz", recs)
+    with zipfile.ZipFile(path) as zf:  # the archive itself, read without febeam
+        kind = {zi.filename: zi.compress_type for zi in zf.infolist()}
+        assert zf.testzip() is None
+    for k in (0, 1):
+        assert kind[f"run{k}/response.npy"] == zipfile.ZIP_STORED
+        assert kind[f"run{k}/load.npy"] == zipfile.ZIP_DEFLATED and kind[f"run{k}/t.npy"] == zipfile.ZIP_DEFLATED
+    with np.load(path, allow_pickle=False) as data:  # numpy's own reader: every array as written
+        np.testing.assert_array_equal(data["run1/response"], 2 * noise)
+        np.testing.assert_array_equal(data["run0/load"], load)
+        assert data["run1/omega_i"].item() == 2.0 and str(data["format"]) == FORMAT
+        arrays = {key: data[key] for key in data.files}
+    old = tmp_path / "old.npz"  # as febeam wrote records before: every member deflated
+    np.savez_compressed(old, **arrays)
+    for a, b in zip(read_records(path), read_records(old)):
+        _same(a, b)
+    for a, b in zip(read_records(path), recs):
+        _same(a, b)
+
+
 def test_simulate_out_round_trips(tmp_path, capsys):
     paths = [tmp_path / "s.npz", tmp_path / "s.csv"]
     for path in paths:

@@ -6,7 +6,7 @@ A :class:`Record` is a sampled time grid ``t`` [s], named channels on it
 
 File layouts (every file febeam writes, :func:`read_records` reads back):
 
-``.npz`` (``numpy.savez_compressed``, read with ``allow_pickle=False``)
+``.npz`` (numpy's npz, a zip of ``.npy`` arrays, each deflated where that pays; read with ``allow_pickle=False``)
     One record: the key ``format`` (``"febeam.record/1"``), the 1-D arrays
     ``t`` and one per channel, the metadata as 0-d arrays (``omega_i``,
     ``signal``, ``excitation``, ``where`` and the free entries) and the
@@ -30,6 +30,7 @@ import io
 import json
 import math
 import re
+import time
 import zipfile
 import zlib
 from collections.abc import Mapping, Sequence
@@ -257,9 +258,45 @@ def write_records(path: str | Path, records: Sequence[Record]) -> Path:
         arrays.update({prefix + name: v for name, v in rec.channels.items()})
         arrays.update({prefix + key: np.array(v) for key, v in _entries(rec).items() if key != "format"})
     with atomic_path(path, suffix=".npz") as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
+        _write_npz(tmp, arrays)
     return path
+
+
+#: A column is deflated in the npz when a sample of it deflates to at most this fraction of its size.
+DEFLATE_WORTH = 0.8
+
+
+def _deflates(a: np.ndarray) -> bool:
+    """Whether deflating ``a`` pays: tried on up to 8 evenly spread 4 KiB pieces of its bytes.
+
+    A simulated response (float64 whose low mantissa bits are noise) deflates to about 96 % at three
+    times the cost of writing it; a load that is zero after its burst, or a time grid, to 2-40 %.
+    """
+    raw = memoryview(np.ascontiguousarray(a)).cast("B")
+    piece, n = 4096, 8
+    if len(raw) > piece * n:
+        starts = np.linspace(0, len(raw) - piece, n).astype(int)
+        raw = b"".join(raw[s:s + piece] for s in starts)
+    return len(raw) > 0 and len(zlib.compress(raw, 1)) <= DEFLATE_WORTH * len(raw)
+
+
+def _write_npz(path, arrays: Mapping[str, np.ndarray]) -> None:
+    """An npz archive as ``numpy.savez`` writes it (a zip of ``<key>.npy``), each member deflated only if it pays.
+
+    ``numpy.savez_compressed`` deflates every member; most of a record's bytes are incompressible
+    samples, whose deflating took most of the time of writing a run's record (0.4 s for 12 MB)
+    and saved 4 %; the rest deflate at level 1 (zlib's fastest: 3 % larger than its default level,
+    several times faster on a time grid).  Any npz reader reads both kinds of member.
+    """
+    with zipfile.ZipFile(path, "w", allowZip64=True) as zf:
+        for key, value in arrays.items():
+            value = np.asanyarray(value)
+            buf = io.BytesIO()
+            np.lib.format.write_array(buf, value, allow_pickle=False)
+            deflate = value.size > 1 and _deflates(value)
+            info = zipfile.ZipInfo(key + ".npy", date_time=time.localtime()[:6])
+            zf.writestr(info, buf.getbuffer(), compress_type=zipfile.ZIP_DEFLATED if deflate else zipfile.ZIP_STORED,
+                        compresslevel=1 if deflate else None)
 
 
 def write_record(path: str | Path, record: Record) -> Path:
