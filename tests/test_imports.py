@@ -31,12 +31,16 @@ def test_poles_command_loads_no_presentation_or_signal_library():
     assert _loaded_after(code) == []
 
 
-def test_run_path_writers_and_the_half_power_q_eff_load_no_optimizer_signal_or_presentation_library():
-    # scipy.optimize alone takes most of a second: a run's Q_eff (half-power, checked against the burst's record
-    # bound, whose constant is found by root finding) must not need it, nor must the modules that write its files
+def test_run_path_writers_frf_and_q_eff_load_no_optimizer_signal_or_presentation_library():
+    # scipy.optimize and scipy.signal take most of a second each: a run's FRF (chirp z) and Q_eff (half-power,
+    # checked against the burst's record bound, whose constant is found by root finding) must need neither, nor
+    # must the modules that write its files
     code = ("import numpy as np\n"
             "import febeam.cli.run, febeam.io.records, febeam.viz.export, febeam.viz.xdmf\n"
             "from febeam.frequency.qeff import half_power\n"
+            "from febeam.frequency.spectral import spectrum\n"
+            "t = 1e-3 * np.arange(4000)\n"
+            "assert spectrum(t, np.sin(100 * t), np.linspace(90.0, 110.0, 201), method='czt').method == 'czt'\n"
             "w = np.linspace(90.0, 110.0, 2001)\n"
             "q = half_power(w, 1 / np.abs(100.0**2 - w**2 + 2j * 0.01 * 100.0 * w), record_length=10.0)\n"
             "assert abs(q.q_eff - 50.0) < 0.1 and q.resolved, q")

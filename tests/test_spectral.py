@@ -21,6 +21,26 @@ def test_czt_and_fft_equal_the_direct_dtft():
     assert np.allclose(fft.dft[100:140], ref, rtol=0, atol=1e-9 * np.abs(ref).max())
 
 
+def test_chirp_z_is_scipys_to_the_bit_and_the_geometric_series_on_a_run_sized_record():
+    import scipy.signal
+
+    # a run's record: 100001 samples, 2501 frequencies; the closed form of sum_n e^{(a - i w) n dt} as reference
+    dt, n, a = 1e-4, 100_001, -15.6 + 549.0j
+    t = dt * np.arange(n)
+    w = np.linspace(480.0, 590.0, 2501)
+    q = np.exp((a - 1j * w) * dt)
+    exact = (1 - q**n) / (1 - q)
+    got = sp.spectrum(t, np.exp(a * t), w, method="czt").dft
+    assert np.abs(got - exact).max() < 1e-9 * np.abs(exact).max()
+    rng = np.random.default_rng(5)
+    for size, m in ((n, 2501), (4000, 301), (7, 30)):
+        x = rng.standard_normal(size) + 1j * rng.standard_normal(size)
+        grid = 300.0 + 0.04 * np.arange(m)
+        step = (grid[-1] - grid[0]) / (m - 1)  # the grid's own step, as spectrum reads it
+        ref = scipy.signal.CZT(size, m=m, w=complex(np.exp(-1j * step * dt)), a=complex(np.exp(1j * grid[0] * dt)))(x)
+        assert np.array_equal(sp._dtft_czt(x, dt, grid), ref)
+
+
 def test_dtft_of_exponential_is_the_geometric_series():
     # sum_n e^{(a - i w) n dt} = (1 - q^N) / (1 - q), q = e^{(a - i w) dt}: independent closed form
     dt, n, a = 1e-3, 5000, -0.7 + 40j

@@ -151,10 +151,36 @@ def _dtft_direct(xw: np.ndarray, dt: float, w: np.ndarray) -> np.ndarray:
     return out
 
 
+class _ChirpZ:
+    """The chirp z-transform :math:`X_k = \\sum_{n<N} x_n a^{-n} w^{nk}`, k < m, by Bluestein's FFT convolution.
+
+    The arithmetic of :class:`scipy.signal.CZT` (scipy 1.17), step for step, on :mod:`scipy.fft`: the same
+    numbers, to the bit, without importing scipy.signal, which takes about a second (it pulls in
+    scipy.stats) and which nothing else of a run needs.
+    """
+
+    def __init__(self, n: int, m: int, w: complex, a: complex) -> None:
+        import scipy.fft
+
+        k = np.arange(max(m, n), dtype=np.min_scalar_type(-max(m, n) ** 2))
+        wk2 = w ** (k**2 / 2.0)
+        a = 1.0 * a
+        self._fft, self._ifft = scipy.fft.fft, scipy.fft.ifft
+        self._nfft = scipy.fft.next_fast_len(n + m - 1)
+        self._awk2 = a ** -k[:n] * wk2[:n]
+        self._fwk2 = scipy.fft.fft(1 / np.hstack((wk2[n - 1:0:-1], wk2[:m])), self._nfft)
+        self._wk2 = wk2[:m]
+        self._yidx = slice(n - 1, n + m - 1)
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        y = self._ifft(self._fwk2 * self._fft(x * self._awk2, self._nfft))
+        return y[..., self._yidx] * self._wk2
+
+
 @functools.lru_cache(maxsize=16)
-def _czt_plan(n: int, m: int, w: complex, a: complex) -> "scipy.signal.CZT":
+def _czt_plan(n: int, m: int, w: complex, a: complex) -> _ChirpZ:
     """The chirp z-transform plan (its chirp and FFT kernel) for repeated transforms on one grid."""
-    return scipy_signal().CZT(n, m=m, w=w, a=a)
+    return _ChirpZ(n, m, w, a)
 
 
 def _dtft_czt(xw: np.ndarray, dt: float, w: np.ndarray) -> np.ndarray:
