@@ -46,7 +46,6 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.signal
 
 from .. import _checks
 from ..errors import AnalysisError
@@ -58,6 +57,7 @@ from ..measurement import (MeasurementChain, Processed, best_processing, measure
 from ..measurement.measure import _digitise, _noise
 from ..measurement.noise import NO_NOISE
 from ..measurement.sensors import MOTION_QUANTITIES, Sensor
+from ..numerics.analytic import hilbert_envelope
 from ..numerics.exponential import exp_scaled
 from ..transient import Output, simulate
 from . import run as _run
@@ -355,7 +355,7 @@ def envelope_fit(t, y, start: float, rate: float, period: float) -> float:
     y = np.asarray(y, dtype=float)
     rate = _checks.non_negative("rate", rate, AnalysisError)
     period = _checks.positive("period", period, AnalysisError)
-    env = np.abs(scipy.signal.hilbert(y))
+    env = hilbert_envelope(y)
     lo, hi = start + 2 * period, start + 12 * period
     sel = (t >= lo) & (t <= min(hi, t[-1] - 2 * period))
     if np.count_nonzero(sel) < 4:
@@ -708,7 +708,7 @@ def _design_mode(model, chain, K, *, n_mc, seed, drive, extra, n_grid, zeta_sd, 
                      f"{best.omega_i:.5g} rad/s, not at omega_i* ({chosen_pt.q_median:.4g}); the difference is "
                      + ("within" if best.q_low is not None and chosen_pt.q_median >= best.q_low else "outside")
                      + " the 5-95 % band")
-    env = np.abs(scipy.signal.hilbert(y_chosen[post]))
+    env = hilbert_envelope(y_chosen[post])
     shown = t_rec[post] <= min(record_end - 4 * math.pi / wr, max(3.0 * stop, stop + 0.5))  # no end effect
     stride = max(1, np.count_nonzero(shown) // _ENVELOPE_POINTS)
     env_t, env = t_rec[post][shown][::stride].copy(), env[shown][::stride].copy()

@@ -33,6 +33,7 @@ import numpy as np
 from ..io.atomic import atomic_path
 from ..errors import AnalysisError
 from ..model.system import LinearSystem
+from ..numerics.analytic import hilbert_envelope
 from .rerun_log import FrfCurve, Trace
 from .shapes import smooth_deflection
 
@@ -284,13 +285,6 @@ def qeff_record_length_plot(record_length, q_eff, ax=None, *, omega_i: float | N
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     return ax.figure
-
-
-def hilbert_envelope(x) -> np.ndarray:
-    """|analytic signal| of ``x``: its Hilbert envelope (same shape, same unit)."""
-    from scipy.signal import hilbert
-
-    return np.abs(hilbert(np.asarray(x, dtype=float)))
 
 
 def peak_envelope(t, x, *, n_blocks: int = 500) -> tuple[np.ndarray, np.ndarray]:
