@@ -158,3 +158,23 @@ def test_parametric_sweep_agrees_at_zero_and_is_flagged_at_the_optimum():
         hp5 = S.sweep(SDOF, [5.0], S.grid(80, 120, 0.1), **kw).qeff[0][0]
     assert not hp5.resolved and hp5.record_limited and hp5.q_eff == pytest.approx(th.qeff_finite(100 * np.sqrt(1 - 0.05**2), 20.0), rel=0.01)
     assert not fit5.resolved and fit5.fit_residual > 0.01
+
+
+def test_geometric_grid_is_the_sum_of_the_samples():
+    # G(q) = sum_{m<n} e^{q m}, q = (a_k - i nu_j) dt, summed term by term; entries near a pole (|e^q - 1| < 1/2)
+    # and far from it (the factorised form), decaying, growing and heavily damped poles, Im q beyond pi
+    from febeam.frequency.sweep import _geometric, _geometric_grid
+
+    dt, n = 1e-3, 400
+    a = np.array([-0.5 + 100j, -0.5 - 100j, 0.3 + 2500j, -2.0 + 7000j, -3e4 + 0j, 0.0 + 101.0j])
+    nu = np.linspace(20.0, 3000.0, 97)
+    m = np.arange(n)
+    ref = np.exp(((a[None, :] - 1j * nu[:, None]) * dt)[..., None] * m).sum(axis=-1)
+    got = _geometric_grid(a, nu, dt, n)
+    # 3e-12: the rounding of the summed terms' phases q m (up to ~3e3 rad); the expm1 form is off the sum by as much
+    assert np.max(np.abs(got - ref) / np.maximum(np.abs(ref), 1.0)) < 1e-11
+    old = _geometric((a[None, :] - 1j * nu[:, None]) * dt, n)
+    # 1.4e-13 measured: eps times the phases n dt nu (up to 1.2e3 rad) that the two forms round differently
+    assert np.max(np.abs(got - old) / np.maximum(np.abs(old), 1.0)) < 1e-12
+    close = np.abs(np.exp((a[None, :] - 1j * nu[:, None]) * dt) - 1) < 0.5
+    assert close.any() and (~close).any()  # both branches are exercised

@@ -272,6 +272,33 @@ def _geometric(q: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
+#: |e^q - 1| below which :func:`_geometric_grid` evaluates G(q) by :func:`_geometric` (expm1: no cancellation)
+_CLOSE = 0.5
+
+
+def _geometric_grid(a: np.ndarray, nu: np.ndarray, dt: float, n: int) -> np.ndarray:
+    """``_geometric((a[None, :] - 1j * nu[:, None]) * dt, n)``, shape (n_freq, n_poles), with one complex exponential
+    per pole and per frequency instead of two complex expm1 per entry.
+
+    ``e^{q} = e^{a_k dt} e^{-i nu_j dt}`` and ``e^{nq}`` likewise are products of per-pole and per-frequency factors
+    (a few eps relative error each), and ``G = (e^{nq} - 1) / (e^q - 1)`` is formed from them wherever
+    ``|e^q - 1| >= 1/2``, where the denominator has no cancellation.  The entries closer to a pole (a drive within
+    ~1/(2 dt) of a damped frequency: a few percent of them) are evaluated by :func:`_geometric` from the same q, so
+    that the divided differences near a pole keep expm1's accuracy.
+    """
+    with np.errstate(under="ignore", over="ignore", invalid="ignore"):
+        e = np.exp(a * dt)[None, :] * np.exp(-1j * dt * nu)[:, None]
+        big = np.exp(a * (n * dt))[None, :] * np.exp(-1j * (n * dt) * nu)[:, None]
+        big -= 1.0
+        e -= 1.0
+        out = big
+        out /= e
+    j, k = np.nonzero(np.abs(e) < _CLOSE)
+    if j.size:
+        out[j, k] = _geometric((a[k] - 1j * nu[j]) * dt, n)
+    return out
+
+
 def _record(duration, dt) -> tuple[float, float, int]:
     n = whole_steps(duration, dt)
     return float(duration), float(dt), n
@@ -339,7 +366,7 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
         )
     nu = w0 if bin == "exact" else np.round(w0 * n * dt / (2 * math.pi)) * (2 * math.pi / (n * dt))
     lam = model.lam[None, :]
-    Gk = _geometric((lam + omega_i - 1j * nu[:, None]) * dt, n)  # (n_freq, n_modes)
+    Gk = _geometric_grid(model.lam + omega_i, nu, dt, n)  # (n_freq, n_modes)
     total = np.zeros(w0.size, dtype=complex)
     t = None
     for sign in (1.0, -1.0):
