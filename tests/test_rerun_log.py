@@ -285,3 +285,17 @@ def test_a_series_longer_than_max_samples_keeps_every_peak(tmp_path):
     span = np.minimum((tt / t[-1] * 1250).astype(int), 1249)
     top = np.array([v[span == k].max() for k in range(1250)])
     np.testing.assert_allclose(top, np.exp(-0.3 * (np.arange(1250) + 0.5) * t[-1] / 1250), rtol=2e-3)
+
+
+@pytest.mark.parametrize("n", [1, 2, 7, 400])
+def test_bar_values_are_the_arrays_rerun_builds(n):
+    # the bar charts' TensorData built without pyarrow casts is the array rr.BarChart builds from numpy itself
+    from febeam.viz.rerun_log import _tensor_data
+
+    v = np.random.default_rng(n).random(n)
+    w = np.linspace(500.0, 600.0, n)
+    ours = rr.BarChart(_tensor_data(v), abscissa=_tensor_data(w), color=(10, 20, 30), widths=np.full(n, 0.5))
+    theirs = rr.BarChart(v, abscissa=w, color=(10, 20, 30), widths=np.full(n, 0.5))
+    for part in ("values", "abscissa", "color", "widths"):
+        a, b = getattr(ours, part).as_arrow_array(), getattr(theirs, part).as_arrow_array()
+        assert a.type == b.type and a.equals(b), part

@@ -641,10 +641,36 @@ def log_frf(rec, curve: FrfCurve, *, index: int = 0) -> list[str]:
         if not mask.any():
             continue
         ent = f"/frf_bars/{curve.key}/{part}"
-        rec.log(ent, rr.BarChart(norm[keep][mask], abscissa=w[mask], color=col, widths=np.full(mask.sum(), width)),
+        rec.log(ent, rr.BarChart(_tensor_data(norm[keep][mask]), abscissa=_tensor_data(w[mask]), color=col,
+                                 widths=np.full(mask.sum(), width)),
                 static=True, strict=True)
         paths.append(ent)
     return paths
+
+
+def _tensor_data(values: np.ndarray):
+    """``values`` (1-D, float64) as the Arrow array of one ``rerun.components.TensorData``, built with its exact types.
+
+    The same array as ``rr.BarChart(values)`` builds (tests/test_rerun_log.py compares them), without the
+    casts by which rerun builds it: pyarrow's ``Array.cast`` imports ``pyarrow.compute`` (0.04-0.2 s), which
+    nothing else in a recording needs.
+    """
+    import pyarrow as pa
+    from rerun.components import TensorDataBatch
+
+    v = np.ascontiguousarray(values, dtype=np.float64).ravel()
+    kind = TensorDataBatch._ARROW_DATATYPE
+    union = kind.field("buffer").type
+    f64 = [f.name for f in union].index("F64")
+    children = [pa.nulls(0, type=f.type) for f in union]
+    children[f64] = pa.ListArray.from_arrays(pa.array([0, v.size], type=pa.int32()), pa.array(v),
+                                             type=union[f64].type)
+    buffer = pa.Array.from_buffers(type=union, length=1, children=children,
+                                   buffers=[None, pa.array([f64], type=pa.int8()).buffers()[1],
+                                            pa.array([0], type=pa.int32()).buffers()[1]])
+    shape = pa.array([[v.size]], type=kind.field("shape").type)
+    names = pa.array([None], type=kind.field("names").type)
+    return pa.StructArray.from_arrays([shape, names, buffer], fields=list(kind))
 
 
 def log_text(rec, entity: str, markdown: str) -> str:
