@@ -65,4 +65,6 @@ def column_extremes(x, y, columns: int) -> np.ndarray:
             for reduce in (np.fmin, np.fmax):
                 hit = np.flatnonzero(y == reduce.reduceat(y, starts)[seg])
                 keep.append(hit[np.diff(seg[hit], prepend=-1) != 0])  # first hit of each column
-    return np.unique(np.concatenate(keep))
+    kept = np.zeros(n, dtype=bool)  # sorted and unique, in O(n) (np.unique sorts: 8 ms for a 2e5-sample record)
+    kept[np.concatenate(keep)] = True
+    return np.flatnonzero(kept)
