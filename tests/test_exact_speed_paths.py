@@ -183,3 +183,15 @@ def test_reduced_path_refuses_an_unsymmetric_c_and_a_band():
         simulate(sys_, BURST, t, method=ExactModal(n_modes=3))
     with pytest.raises(AnalysisError, match="band"):
         simulate(sys_, BURST, t, method=ExactModal(band=(1.0, 1e4)))
+
+
+@pytest.mark.parametrize("bad", [101, 10**20])
+def test_a_decimation_beyond_the_record_is_refused(bad):
+    """100 steps: decimate=100 returns the first and last samples; more would return one sample (no record)."""
+    sys_ = beam(4)
+    t = time_grid(0.01, 1e-4)
+    assert len(simulate(sys_, BURST, t, decimate=100).t) == 2
+    with pytest.raises(AnalysisError, match=f"decimate must be at most the record's 100 steps.*got {bad}"):
+        simulate(sys_, BURST, t, decimate=bad)
+    with pytest.raises(AnalysisError, match="at most the record's 100 steps"):
+        simulate(sys_, BURST, t, method=ExactModal(decimate=bad))

@@ -150,6 +150,9 @@ def simulate(
     grid = as_grid(t)
     every = getattr(integrator, "decimate", 1) if decimate is None else _checks.count("decimate", decimate, 1,
                                                                                          AnalysisError)
+    if every > grid.n - 1:  # one returned sample: no record (and an int beyond C long overflows the kernels)
+        raise AnalysisError(f"decimate must be at most the record's {grid.n - 1} steps (every decimate-th of its "
+                            f"{grid.n} samples is returned, at least two), got {every}")
     exact = isinstance(integrator, ExactModal)
     if exact and integrator.decimate != every:
         integrator = dataclasses.replace(integrator, decimate=every)
