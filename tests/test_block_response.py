@@ -235,3 +235,17 @@ def test_a_coarse_decimation_takes_the_recurrence_with_the_same_samples():
     dec = simulate(sys_, load, t, outputs=["x1"], decimate=5000, method=ExactModal(kernel="block"))
     assert full.counters["kernel"] == "block" and dec.counters["kernel"] == "recurrence"
     assert rel_err(dec["x1_displacement"], full["x1_displacement"][::5000]) < ROUND_OFF
+
+
+@pytest.mark.xfail(strict=True, reason="febeam/transient/modal.py _run: with no load on the grid (k_s == k_e) the "
+                   "free motion is formed at sample 0 only; fix: _free(..., 0, 0, k_s + 1 if k_e > k_s else n_t, ...)")
+@pytest.mark.parametrize("kernel", ["block", "recurrence"])
+def test_free_vibration_when_the_load_is_zero_on_the_grid(kernel):
+    """x0 and a load that vanishes on the record: the motion is the free decay (expm reference, and newmark)."""
+    sys_ = febeam.chain([2.0, 0.5], [600.0, 3000.0], [4.0, 0.4])
+    late = PointForce(ExpSignal((Piece(5.0, 6.0, np.array([1.0]), np.array([3.0 + 5j])),)), at="x2")
+    t = time_grid(1.0, 1e-3)
+    kw = dict(outputs=["x1"], x0=[1e-3, 0.0])
+    r = simulate(sys_, late, t, method=ExactModal(kernel=kernel), **kw)
+    Y = reference(sys_, late, t, **kw)
+    assert rel_err(r["x1_displacement"], Y[:, 0]) < 1e-9
