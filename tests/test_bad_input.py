@@ -200,6 +200,8 @@ FLAG_CASES = [
     ("unknown-subcommand", ["frobnicate"], ["frobnicate"]),
     # simulate
     ("sim-dt-negative-sci", ["simulate", S, "--dt", "-1e-4"], ["dt", "-0.0001"]),
+    ("sim-decimate-beyond-record", ["simulate", S, "--decimate", "99999999999999999999"],
+     ["decimate", "99999999999999999999", "at most"]),
     ("sim-dt-zero", ["simulate", S, "--dt", "0"], ["dt"]),
     ("sim-dt-nan", ["simulate", S, "--dt", "nan"], ["dt"]),
     ("sim-dt-text", ["simulate", S, "--dt", "fast"], ["--dt"]),
@@ -370,6 +372,12 @@ def test_records(tmp_path_factory):
     rec("velocity.npz", unit="m/s")
     rec("dt2.npz", tt=2 * t)
     rec("short.npz", tt=t[:1500])
+    jitter = t.copy()
+    jitter[700] += 1e-4 * 1e-3  # uniform to 1e-3 dt, but not the same grid as a.npz's (1e-6 dt)
+    rec("jitter.npz", tt=jitter)
+    uneven = t.copy()
+    uneven[700] += 0.1 * 1e-3
+    rec("uneven.npz", tt=uneven)
     rec("two.npz", channels={"load": f, "tip": x, "root": x})
     rec("wi1.npz", omega_i=1.0)
     rec("cf.npz", channels={"load": np.sin(2 * np.pi * 50 * t), "response": x}, signal="cf")
@@ -408,6 +416,7 @@ RECORD_CASES = [
     # incompatible records
     ("qeffs-dt", ["qeff", "{d}/a.npz", "{d}/dt2.npz"], ["dt2.npz", "0.002", "0.001", "one time grid"]),
     ("qeffs-length", ["qeff", "{d}/a.npz", "{d}/short.npz"], ["short.npz", "1500", "2000", "one time grid"]),
+    ("qeffs-grid-jitter", ["qeff", "{d}/a.npz", "{d}/jitter.npz"], ["jitter.npz", "sample 700", "one time grid"]),
     ("qeffs-units", ["qeff", "{d}/a.npz", "{d}/velocity.npz"], ["velocity.npz", "'m/s'", "'m'", "one unit"]),
     ("qeff-uffs-units", ["qeff", "{d}/a.uff", "{d}/velocity.uff", "--omega-i", "0"], ["velocity.uff", "'m/s'",
                                                                                         "one unit"]),
@@ -447,6 +456,7 @@ RECORD_CASES = [
     ("identify-suffix", ["identify", "{d}/x.txt"], ["x.txt", ".npz or .csv"]),
     ("identify-folder", ["identify", "{d}/folder"], ["folder"]),
     ("identify-empty-csv", ["identify", "{d}/empty.csv"], ["empty.csv"]),
+    ("identify-non-uniform", ["identify", "{d}/uneven.npz"], ["uneven.npz", "uniformly sampled", "sample 700"]),
     ("identify-second-missing", ["identify", "{d}/a.npz", "{d}/nope.npz"], ["nope.npz"]),
     # identify: columns (the same picker as qeff: target_* and load excluded)
     ("identify-response-ambiguous", ["identify", "{d}/two.npz"], ["two.npz", "--response", "tip, root"]),

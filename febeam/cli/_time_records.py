@@ -172,10 +172,14 @@ def stack(records) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     dt = float(t[1] - t[0])
     for r in records[1:]:
         if r.t.shape != t.shape or not np.allclose(r.t, t, rtol=0, atol=1e-6 * dt):
+            where = ""
+            if r.t.shape == t.shape:  # same start, step and length as printed: say where the times part
+                k = int(np.argmax(np.abs(r.t - t) > 1e-6 * dt))
+                where = f" (sample {k} is at t = {r.t[k]:.9g} s, against {t[k]:.9g} s)"
             raise AnalysisError(
                 f"{r.path}: {r.t.size} samples at dt = {r.t[1] - r.t[0]:.6g} s from t = {r.t[0]:.6g} s, but "
-                f"{first.path} has {t.size} at dt = {dt:.6g} s from t = {t[0]:.6g} s: records to average must "
-                "share one time grid")
+                f"{first.path} has {t.size} at dt = {dt:.6g} s from t = {t[0]:.6g} s{where}: records to average "
+                "must share one time grid")
         for what, unit, unit0 in (("load", r.load_unit, first.load_unit),
                                   ("response", r.response_unit, first.response_unit)):
             if unit and unit0 and unit != unit0:

@@ -106,7 +106,10 @@ def read_test(path: str | os.PathLike, *, estimator: str = "H1", function: int =
     else:
         recs = read_time_records(path, response=response)
     t, forces, responses = recs.t, recs.loads, recs.responses
-    est = frf_estimate(t, forces, responses, estimator=estimator)
+    try:
+        est = frf_estimate(t, forces, responses, estimator=estimator)
+    except AnalysisError as exc:  # e.g. a non-uniform time column: name the file, as the readers do
+        raise AnalysisError(f"{path}: {exc}") from None
     return (est.omega, est.H, f"{estimator} of {est.n_records} hit(s), {t.size} samples, "
             f"dt = {t[1] - t[0]:g} s")
 
