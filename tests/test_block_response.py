@@ -249,3 +249,15 @@ def test_free_vibration_when_the_load_is_zero_on_the_grid(kernel):
     r = simulate(sys_, late, t, method=ExactModal(kernel=kernel), **kw)
     Y = reference(sys_, late, t, **kw)
     assert rel_err(r["x1_displacement"], Y[:, 0]) < 1e-9
+
+
+@pytest.mark.parametrize("t0,dt,n,words", [(0.0, -1e-3, 100, "dt must be > 0"), (0.0, 0.0, 10, "dt must be > 0"),
+                                           (0.0, float("nan"), 10, "dt must be finite"),
+                                           (float("inf"), 1e-3, 10, "t0 must be finite"),
+                                           (0.0, 1e-3, 1, "n must be an integer >= 2"),
+                                           (0.0, 1e-3, 10.5, "n must be an integer >= 2"),
+                                           (0.0, 1e99, 10**300, "must be finite")])
+def test_a_grid_described_by_hand_is_checked(t0, dt, n, words):
+    """A UniformGrid holds no samples for the array checks to see: its own fields are checked."""
+    with pytest.raises(AnalysisError, match=words):
+        UniformGrid(t0, dt, n)

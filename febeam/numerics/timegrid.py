@@ -139,6 +139,17 @@ class UniformGrid:
     dt: float
     n: int
 
+    def __post_init__(self) -> None:
+        # described, not sampled: nothing else checks these (a negative dt ran backwards in time, dt = 0 divided by 0)
+        t0 = _checks.finite("UniformGrid t0", self.t0, AnalysisError)
+        dt = _checks.positive("UniformGrid dt", self.dt, AnalysisError)
+        n = _checks.count("UniformGrid n", self.n, 2, AnalysisError)
+        if not math.isfinite(t0 + dt * (n - 1)):
+            raise AnalysisError(f"UniformGrid ends at t0 + dt (n - 1) = {t0 + dt * (n - 1)!r} s; it must be finite")
+        object.__setattr__(self, "t0", t0)
+        object.__setattr__(self, "dt", dt)
+        object.__setattr__(self, "n", n)
+
     def __len__(self) -> int:
         return self.n
 
