@@ -202,6 +202,8 @@ FLAG_CASES = [
     ("sim-dt-negative-sci", ["simulate", S, "--dt", "-1e-4"], ["dt", "-0.0001"]),
     ("sim-decimate-beyond-record", ["simulate", S, "--decimate", "99999999999999999999"],
      ["decimate", "99999999999999999999", "at most"]),
+    ("sim-duration-beyond-a-record", ["simulate", S, "--duration", "1e100", "--dt", "1e-5"],
+     ["duration / dt", "1e+100", "2**53"]),
     ("sim-dt-zero", ["simulate", S, "--dt", "0"], ["dt"]),
     ("sim-dt-nan", ["simulate", S, "--dt", "nan"], ["dt"]),
     ("sim-dt-text", ["simulate", S, "--dt", "fast"], ["--dt"]),

@@ -256,7 +256,7 @@ def test_free_vibration_when_the_load_is_zero_on_the_grid(kernel):
                                            (float("inf"), 1e-3, 10, "t0 must be finite"),
                                            (0.0, 1e-3, 1, "n must be an integer >= 2"),
                                            (0.0, 1e-3, 10.5, "n must be an integer >= 2"),
-                                           (0.0, 1e99, 10**300, "must be finite")])
+                                           (0.0, 1e-5, 2**53 + 1, "at most 2\\*\\*53")])
 def test_a_grid_described_by_hand_is_checked(t0, dt, n, words):
     """A UniformGrid holds no samples for the array checks to see: its own fields are checked."""
     with pytest.raises(AnalysisError, match=words):

@@ -24,8 +24,8 @@ import numpy as np
 from .. import _checks
 from ..errors import AnalysisError
 
-__all__ = ["GRID_TOL", "RECORD_TOL", "ROUNDOFF", "SAMPLES_PER_PERIOD", "UniformGrid", "as_grid", "check_sampling",
-           "uniform_spacing", "whole_steps"]
+__all__ = ["GRID_TOL", "MAX_SAMPLES", "RECORD_TOL", "ROUNDOFF", "SAMPLES_PER_PERIOD", "UniformGrid", "as_grid",
+           "check_sampling", "uniform_spacing", "whole_steps"]
 
 #: Largest deviation of a sample time from the uniform grid, in units of dt, for grids built by arithmetic.
 GRID_TOL = 1e-9
@@ -118,6 +118,11 @@ def _step_range(t: np.ndarray) -> tuple[float, float]:
     return lo, hi
 
 
+#: Most samples of a :class:`UniformGrid`: sample numbers up to 2**53 are exact in double precision, so
+#: that ``t0 + dt k`` tells every sample apart (and ``len`` and numpy's indices hold them).
+MAX_SAMPLES = 2**53
+
+
 @dataclass(frozen=True)
 class UniformGrid:
     r"""The uniform time grid :math:`t_k = t_0 + k\,\Delta t`, k = 0..n-1, described without its samples.
@@ -144,8 +149,9 @@ class UniformGrid:
         t0 = _checks.finite("UniformGrid t0", self.t0, AnalysisError)
         dt = _checks.positive("UniformGrid dt", self.dt, AnalysisError)
         n = _checks.count("UniformGrid n", self.n, 2, AnalysisError)
-        if not math.isfinite(t0 + dt * (n - 1)):
-            raise AnalysisError(f"UniformGrid ends at t0 + dt (n - 1) = {t0 + dt * (n - 1)!r} s; it must be finite")
+        if n > MAX_SAMPLES:
+            raise AnalysisError(f"UniformGrid n must be at most 2**53 = {MAX_SAMPLES} samples (sample numbers exact "
+                                f"in double precision), got {n}")
         object.__setattr__(self, "t0", t0)
         object.__setattr__(self, "dt", dt)
         object.__setattr__(self, "n", n)

@@ -13,7 +13,7 @@ from ..errors import AnalysisError
 from ..excitation.signals import Sampled, Signal, T_inverse
 from ..model.system import LinearSystem
 from ..numerics.exponential import exp_scaled
-from ..numerics.timegrid import UniformGrid, as_grid
+from ..numerics.timegrid import MAX_SAMPLES, UniformGrid, as_grid
 from .base import Integrator, Problem
 from .direct import CentralDifference, GeneralizedAlpha, HHT, Newmark
 from .loads import BaseExcitation, NodalLoad, PointForce
@@ -58,6 +58,9 @@ def time_grid(duration: float, dt: float, *, lazy: bool = False) -> np.ndarray |
     steps = np.floor(duration / dt * (1 + 1e-12) + 1e-9)
     if steps < 1:
         raise AnalysisError(f"duration ({duration:g} s) must be at least one step dt ({dt:g} s)")
+    if steps + 1 > MAX_SAMPLES:  # beyond, sample numbers are not exact (and len() overflows)
+        raise AnalysisError(f"duration / dt = {duration:g} s / {dt:g} s is {steps:.3g} steps; a record holds at "
+                            f"most 2**53 = {MAX_SAMPLES:.3g} samples")
     if lazy:
         return UniformGrid(0.0, dt, int(steps) + 1)
     # the grid, the load and at least one response: refuse before numpy tries to allocate them
