@@ -237,8 +237,6 @@ def test_a_coarse_decimation_takes_the_recurrence_with_the_same_samples():
     assert rel_err(dec["x1_displacement"], full["x1_displacement"][::5000]) < ROUND_OFF
 
 
-@pytest.mark.xfail(strict=True, reason="febeam/transient/modal.py _run: with no load on the grid (k_s == k_e) the "
-                   "free motion is formed at sample 0 only; fix: _free(..., 0, 0, k_s + 1 if k_e > k_s else n_t, ...)")
 @pytest.mark.parametrize("kernel", ["block", "recurrence"])
 def test_free_vibration_when_the_load_is_zero_on_the_grid(kernel):
     """x0 and a load that vanishes on the record: the motion is the free decay (expm reference, and newmark)."""

@@ -905,7 +905,7 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
     n_seq = 2 * len(foh) + sum(len(w.s) for w in windows)
     blocks = _use_blocks(kernel, m, W.shape[1], n_seq, every)
     with blas_threads(), Progress(max(k_e - k_s, 1), problem.progress_desc) as bar:
-        _free(out, lam, W, eta0, 0, 0, k_s + 1, h, every)  # before the load (all of it without one)
+        _free(out, lam, W, eta0, 0, 0, k_s + 1 if k_e > k_s else n_t, h, every)  # before the load (all of it without one)
         if k_e > k_s:
             eta = eta0 * np.exp(lam * (k_s * h))
             if blocks:
