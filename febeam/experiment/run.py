@@ -33,8 +33,12 @@ from ..model.system import LinearSystem
 from ..numerics.exponential import UNDERFLOW_RATIO, exp_scaled, underflow_time
 from ..numerics.timegrid import check_sampling
 from ..progress import track
+from ..viz.shapes import MAX_DISPLAY_POINTS, display_points, node_dofs, node_positions
 from ..transient import BaseExcitation, ExactModal, Output, PointForce, TransientResult, modal_basis, simulate, time_grid
-from ..transient.modal import _take
+from ..transient.base import Problem
+from ..transient.modal import _take, dof_displacement
+from ..numerics.timegrid import as_grid
+from ..excitation.signals import T_inverse
 
 
 # ------------------------------------------------------------------ results
@@ -58,8 +62,16 @@ class Simulation:
     f : ndarray, shape (n_t,)
         Target excitation f(t).
     w_frames : ndarray, shape (n_frames, n_points) or None
-        Deflection at the nodes at the times ``t[frame_index]`` [m], for animation.
+        Deflection at the display points ``frame_x`` at the times ``t[frame_index]`` [m], for
+        animation (exact at those points).
     frame_index : ndarray of int, shape (n_frames,) or None
+    frame_x : ndarray, shape (n_points,) or None
+        Positions [m] of the columns of ``w_frames``: the points of
+        :func:`febeam.viz.shapes.node_positions` numbered ``frame_points`` (every one of them up to
+        :data:`febeam.viz.shapes.MAX_DISPLAY_POINTS`, else every k-th with both ends; the run's
+        notes say so).
+    frame_points : ndarray of int, shape (n_points,) or None
+        Indices of the columns of ``w_frames`` among the points of ``node_positions``.
     omega : ndarray, shape (n_freq,)
         Frequencies of the FRF [rad/s].
     H : ndarray, complex, shape (n_freq,)
@@ -98,6 +110,8 @@ class Simulation:
     qeff_note: str
     transient: TransientResult
     x_underflow_time: float | None = None
+    frame_x: np.ndarray | None = None
+    frame_points: np.ndarray | None = None
 
     @property
     def q_eff(self) -> float | None:
@@ -333,7 +347,7 @@ class _Plan:
     load: PointForce | BaseExcitation
     output: Location
     frame_index: np.ndarray | None
-    nodes: tuple[Location, ...]
+    frame_points: np.ndarray | None  # indices among node_positions of the animated points (None: no frames)
     omega_grid: np.ndarray
     search: tuple[float, float]
     band: tuple[float, float]
@@ -387,13 +401,6 @@ def _modes_and_poles(model, signal: Signal, n_modes: int | None) -> tuple[ModalR
     return basis, modal, poles(system, k_modes, modal=modal)
 
 
-def _node_locations(system: LinearSystem) -> tuple[Location, ...]:
-    """The points of :func:`febeam.viz.shapes.node_positions`: beam nodes (supported ones read 0) or every DOF."""
-    if system.mesh is not None:
-        return tuple(locate(system, float(x)) for x in system.mesh.node_x)
-    return tuple(locate(system, label) for label in system.dof_labels)
-
-
 def _plan(model, omega_i: Sequence, duration: float | None, dt: float | None, n_modes: int | None,
           animate: bool, max_frames: int, frames_per_cycle: int) -> _Plan:
     exp = getattr(model, "experiment", None)
@@ -415,26 +422,31 @@ def _plan(model, omega_i: Sequence, duration: float | None, dt: float | None, n_
     wr_star = float(pol.omega_r[j - 1])
     omegas = _omega_i_list(exp.omega_i, omega_i, system, j, pol)
     t = time_grid(duration, dt)
-    frame_index, nodes = None, ()
+    frame_index, frame_points = None, None
+    notes = []
     if animate:
         stride = max(1, int(round(2 * math.pi / exp.omega0 / frames_per_cycle / dt)))
         frame_index = np.arange(0, len(t), stride)[:max_frames]
         if len(frame_index) >= 2:
-            nodes = _node_locations(system)
+            n_points = len(node_positions(system))
+            frame_points = display_points(n_points)
+            if len(frame_points) < n_points:
+                notes.append(f"the animation shows {len(frame_points)} of the {n_points} nodes (every "
+                             f"{int(frame_points[1])}-th node and both ends, at most {MAX_DISPLAY_POINTS} points); "
+                             "the deflection at those nodes is exact")
         else:
             frame_index = None
     lo, hi = _frf_band(f, wr_star, duration)
     hi = min(hi, 0.9 * math.pi / dt)
     step = 2 * math.pi / duration / 16
     n_freq = int(min(max(round((hi - lo) / step) + 1, 401), 20001))
-    notes = []
     if not lo < wr_star < hi:
         notes.append(f"the target mode's omega_r* = {wr_star:.5g} rad/s lies outside the burst's band "
                      f"{lo:.5g}..{hi:.5g} rad/s: move omega0 closer to it")
     proportional = system.C is None or system.damping is not None
     isolation, isolation_band = _isolation(basis, j, proportional)
     return _Plan(modal=modal, basis=basis, poles=pol, target_mode=j, omegas=omegas, duration=duration, dt=dt, t=t, load=load, output=output,
-                 frame_index=frame_index, nodes=nodes, omega_grid=np.linspace(lo, hi, n_freq),
+                 frame_index=frame_index, frame_points=frame_points, omega_grid=np.linspace(lo, hi, n_freq),
                  search=(max(lo, wr_star - 0.5 * (wr_star - lo)), min(hi, wr_star + 0.5 * (hi - wr_star))),
                  band=(float(lo), float(hi)), notes=tuple(notes),
                  # proportional damping: the modes solved once; a general C: the integrator's complex modes
@@ -466,16 +478,53 @@ def _qeff(H, search, signal: Signal):
     return q, note
 
 
-def _frames(system: LinearSystem, plan: _Plan, load, wi: float) -> np.ndarray:
-    """Deflection at the nodes at the frame times [m], shape (n_frames, n_points), over the same modes.
+def frame_deflection(system: LinearSystem, load: PointForce | BaseExcitation, tf: np.ndarray,
+                     points: np.ndarray, integrator: ExactModal, omega_i: float = 0.0) -> np.ndarray:
+    """Deflection x at some points of :func:`febeam.viz.shapes.node_positions` at the times ``tf`` [m].
 
-    Recorded on the frame grid itself: the exact integrator has no step-size error, and forming the
-    node outputs at every sample of the record costs about three times the response run (measured).
+    Parameters
+    ----------
+    system : LinearSystem
+        The system.
+    load : PointForce or BaseExcitation
+        The applied load F(t) (already decayed by ``omega_i``).
+    tf : ndarray, shape (n_frames,)
+        Uniform frame times [s].
+    points : ndarray of int, shape (n_points,)
+        Indices among the node positions (a support's node reads 0).
+    integrator : ExactModal
+        The exact modal integrator (its modes).
+    omega_i : float
+        Decay exponent [rad/s]: integrated as z = e^(omega_i t) x in the shifted frame, then undone.
+
+    Returns
+    -------
+    ndarray, shape (n_frames, n_points)
+
+    Notes
+    -----
+    The same modal superposition as :func:`febeam.transient.simulate` with one displacement output
+    per node, formed from the modal coordinates and the shapes' rows at the nodes' DOFs
+    (:func:`febeam.transient.modal.dof_displacement`): no dense per-node vector, no ``lfilter``.
+    Recorded on the frame grid itself: the exact integrator has no step-size error.
     """
-    tf = plan.t[plan.frame_index]
-    outputs = [Output(p, name=f"node_{i}") for i, p in enumerate(plan.nodes)]
-    fr = simulate(system, load, tf, method=plan.integrator, outputs=outputs, shift=wi, progress="frames")
-    return exp_scaled(tf, np.column_stack([fr[o.name] for o in outputs]), wi, sign=-1)
+    n = system.n_dof
+    b, g = load.resolve(system)
+    sig = T_inverse(g, omega_i) if omega_i else g
+    none = np.zeros((0, n))
+    problem = Problem(system=system, t=as_grid(tf), B=b[:, None], signals=(sig,), G=None, x0=np.zeros(n),
+                      v0=np.zeros(n), Cd=none, Cv=none, Ca=none, shift=omega_i, progress_desc="frames")
+    dofs = node_dofs(system)[np.asarray(points)]
+    held = dofs >= 0
+    w = np.zeros((len(tf), len(dofs)))
+    if held.any():
+        w[:, held] = dof_displacement(integrator, problem, dofs[held])[0]
+    return exp_scaled(tf, w, omega_i, sign=-1)
+
+
+def _frames(system: LinearSystem, plan: _Plan, load, wi: float) -> np.ndarray:
+    """Deflection at the display points at the frame times [m], shape (n_frames, n_points), over the same modes."""
+    return frame_deflection(system, load, plan.t[plan.frame_index], plan.frame_points, plan.integrator, wi)
 
 
 def _isolated_frf(system: LinearSystem, plan: _Plan, load, wi: float, x: np.ndarray, applied: np.ndarray):
@@ -512,7 +561,8 @@ def _simulate_one(system: LinearSystem, plan: _Plan, wi: float) -> tuple[Simulat
                             f"precision at t = {t_bad:.4g} s of the {t[-1]:g} s record (it grows as "
                             "e^((omega_i - omega_i*) t)); use a smaller --omega-i or a shorter --duration")
     x = exp_scaled(t, z, wi, sign=-1)  # x and F underflow to 0 on long records; z and f do not
-    w_frames = _frames(system, plan, load, wi) if plan.nodes else None
+    animated = plan.frame_points is not None
+    w_frames = _frames(system, plan, load, wi) if animated else None
     f_target = plan.load.signal(t)
     # H = Z / F of the target signals, straight from the z frame (omega_i = 0: nothing to undo).
     H = spectral.frf(t, f_target, z, 0.0, omega=plan.omega_grid)
@@ -537,8 +587,10 @@ def _simulate_one(system: LinearSystem, plan: _Plan, wi: float) -> tuple[Simulat
                      "stored as their underflowed values (0) from about there; z, f, H and Q_eff are computed "
                      "in the z frame and are not affected")
     sim = Simulation(omega_i=wi, t=t, x=x, load=res.load, z=z, f=f_target, w_frames=w_frames,
-                     frame_index=plan.frame_index if plan.nodes else None, omega=H.omega, H=H.H, qeff=q,
-                     qeff_note=note, transient=res, x_underflow_time=t_under)
+                     frame_index=plan.frame_index if animated else None, omega=H.omega, H=H.H, qeff=q,
+                     qeff_note=note, transient=res, x_underflow_time=t_under,
+                     frame_x=node_positions(system)[plan.frame_points] if animated else None,
+                     frame_points=plan.frame_points if animated else None)
     return sim, notes
 
 

@@ -874,8 +874,13 @@ def _recurrence(out, lam, W, P, problem, windows, foh, kernels, eta, k_s, k_e, e
     return U[:, -1]
 
 
-def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kernel: str = "auto") -> Solution:
+def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kernel: str = "auto",
+         coordinates: bool = False) -> Solution:
     """Modal histories and outputs at the samples ``0, every, 2 every, ...`` of ``problem.t``.
+
+    ``coordinates=True``: the outputs are the first-order coordinates themselves, ``Y = [Re eta, Im eta]``
+    (n_rows, 2 m), with no direct or static term (see :func:`dof_displacement`); ``problem``'s own
+    output maps are not read.
 
     The forced span is stepped exactly, by the block kernel (:mod:`febeam.numerics.block_response`:
     the outputs as matrix products per block of steps) when few outputs are asked for, else by the
@@ -892,11 +897,15 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
     eta0 = fm.x_from_state(problem.x0, problem.v0)
     n_out, n = problem.n_out, problem.system.n_dof
     fields = problem.field
-    coef = problem.Cd @ fm.Xo + lam * (problem.Cv @ fm.Xo) + lam * lam * (problem.Ca @ fm.Xo)  # (n_out, m)
-    W = [coef.T]
-    if fields:
-        W += [fm.Xo.T, (lam * fm.Xo).T, (lam * lam * fm.Xo).T]
-    W = fm.weight[:, None] * np.concatenate(W, axis=1)  # (m, n_cols): sample value = Re(eta @ W)
+    if coordinates:
+        eye = np.eye(m)
+        W = np.concatenate([eye, -1j * eye], axis=1)  # Re(eta @ W) = [Re eta, Im eta]
+    else:
+        coef = problem.Cd @ fm.Xo + lam * (problem.Cv @ fm.Xo) + lam * lam * (problem.Ca @ fm.Xo)  # (n_out, m)
+        W = [coef.T]
+        if fields:
+            W += [fm.Xo.T, (lam * fm.Xo).T, (lam * lam * fm.Xo).T]
+        W = fm.weight[:, None] * np.concatenate(W, axis=1)  # (m, n_cols): sample value = Re(eta @ W)
     n_rows = (n_t - 1) // every + 1
     out = np.zeros((n_rows, W.shape[1]), order="F")  # columns contiguous: one output, one array
     windows, foh = _windows(problem, hold)
@@ -917,6 +926,11 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
                                             bar)
             if eta is not None:
                 _free(out, lam, W, eta, end, end + 1, n_t, h, every)  # after the load
+    counters = {"steps": n_t - 1, "factorizations": 0, "modes": fm.n_modes, "coordinates": m,
+                "modal_path": fm.kind, "omega_kept": fm.omega_kept, "static_solves": 0,
+                "forced_steps": k_e - k_s, "decimate": every, "kernel": "block" if blocks else "recurrence"}
+    if coordinates:
+        return Solution(out, counters=counters)
     Y = out[:, :n_out].copy(order="F") if fields else out
     DB = fm.feed(B)  # direct acceleration per unit load
     direct = np.any(problem.Ca) or fields or fm.feed_v is not None or (fm.static is not None and np.any(problem.Cd))
@@ -943,9 +957,48 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
         if fields:
             _add_load_terms(X, G, RB)
         n_static = B.shape[1]
-    counters = {"steps": n_t - 1, "factorizations": 0, "modes": fm.n_modes, "coordinates": m,
-                "modal_path": fm.kind, "omega_kept": fm.omega_kept, "static_solves": n_static,
-                "forced_steps": k_e - k_s, "decimate": every, "kernel": "block" if blocks else "recurrence"}
+    counters["static_solves"] = n_static
     if fields:
         return Solution(Y, X, V, A, counters)
     return Solution(Y, counters=counters)
+
+
+def dof_displacement(integrator: ExactModal, problem: Problem, dofs: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Displacement of a few DOFs at the returned samples, from the modal coordinates and the shapes' rows.
+
+    Parameters
+    ----------
+    integrator : ExactModal
+        The integrator (its modes, hold and decimation are used).
+    problem : Problem
+        The problem; its output maps are not read (they may have no rows).
+    dofs : ndarray of int, shape (k,)
+        DOF indices.
+
+    Returns
+    -------
+    Y : ndarray, shape (n_rows, k)
+        :math:`u_d(t) = \mathrm{Re}\sum_j w_j X_{dj}\eta_j(t) + R_d B g(t)` [m] at the samples
+        ``0, every, ...`` (R the static correction of the truncated modes, when kept).
+    counters : dict
+        Cost counters of the run.
+
+    Notes
+    -----
+    The same sum as an output row selecting DOF d (``Cd = e_d``), without forming dense rows: the
+    coordinates come from the block kernel (matrix products, no ``lfilter``), 2 m columns whatever
+    the number of DOFs, and are multiplied by the k rows of the shapes.
+    """
+    dofs = np.asarray(dofs, dtype=np.int64)
+    fm = integrator.first_order_modes(problem)
+    sol = _run(fm, problem, integrator.hold, integrator.decimate, kernel="block", coordinates=True)
+    m = len(fm.lam)
+    Wd = fm.weight[:, None] * fm.Xo[dofs].T  # (m, k)
+    Q = sol.Y
+    Y = Q[:, :m] @ Wd.real - Q[:, m:] @ Wd.imag
+    counters = dict(sol.counters)
+    if fm.static is not None:
+        RB = fm.static(problem.B)[dofs]  # (k, n_loads)
+        _add_load_terms(Y, problem.samples(0, problem.n_t, integrator.decimate), RB)
+        counters["static_solves"] = problem.B.shape[1]
+    return Y, counters
