@@ -60,6 +60,18 @@ def _write_timeseries(run, path: Path) -> Path:
     return write_records(path, records)
 
 
+def _animation(run) -> dict | None:
+    """Frames and points of the animated deflection (the XDMF files' and the recording's), or None."""
+    from ..viz.shapes import node_positions
+
+    s = next((s for s in run.simulations if s.w_frames is not None), None)
+    if s is None:
+        return None
+    n_nodes = len(node_positions(run.system))
+    return {"frames": int(s.w_frames.shape[0]), "points": int(s.w_frames.shape[1]), "nodes": n_nodes,
+            "thinned": bool(s.w_frames.shape[1] < n_nodes)}
+
+
 def _summary(run, model, files: dict) -> dict:
     pol = run.poles
     return {
@@ -76,6 +88,7 @@ def _summary(run, model, files: dict) -> dict:
         "qeff": [dict(row, detail=None if s.qeff is None else s.qeff.as_dict())
                  for row, s in zip(run.table(), run.simulations)],
         "notes": list(run.notes),
+        "animation": _animation(run),
         "files": {k: str(v) for k, v in files.items()},
     }
 
@@ -134,7 +147,7 @@ def _run_into(args: argparse.Namespace, model, folder: Path, run_experiment) -> 
             key = omega_i_key(s.omega_i)
             path = write_nodal_deflection_xdmf(result.system, [(f"omega_i = {s.omega_i:.6g} rad/s", s.t[s.frame_index],
                                                                 s.w_frames, {"omega_i": f"{s.omega_i!r} rad/s"})],
-                                               folder / f"deflection_{key}.xdmf", max_steps=None)
+                                               folder / f"deflection_{key}.xdmf", max_steps=None, x=s.frame_x)
             files[f"deflection_xdmf_{key}"] = path
             if path.with_suffix(".h5").exists():  # its heavy data (HDF5, when h5py is installed)
                 files[f"deflection_h5_{key}"] = path.with_suffix(".h5")

@@ -19,10 +19,11 @@ from ..model.system import LinearSystem
 from .shapes import nodal_deflection, nodal_rotation, node_positions
 
 
-def _points_cells(system: LinearSystem):
+def _points_cells(system: LinearSystem, x: np.ndarray | None = None):
+    """The points (x, 0, 0) [m] (default: :func:`node_positions`) joined by line cells in order."""
     import meshio
 
-    x = node_positions(system)
+    x = node_positions(system) if x is None else np.asarray(x, dtype=float)
     points = np.column_stack([x, np.zeros_like(x), np.zeros_like(x)])
     lines = np.column_stack([np.arange(len(x) - 1), np.arange(1, len(x))]).astype(np.int64)
     return points, [meshio.CellBlock("line", lines)]
@@ -180,6 +181,7 @@ def write_nodal_deflection_xdmf(
     *,
     max_steps: int | None = 2000,
     heavy: str = "auto",
+    x: np.ndarray | None = None,
 ) -> Path:
     """Write deflections already sampled at the nodes as XDMF time series, one per run.
 
@@ -190,9 +192,8 @@ def write_nodal_deflection_xdmf(
     series : sequence of (name, t, w, info)
         One entry per run: its name (the block ParaView shows, e.g.
         ``"omega_i = 15.58 rad/s"``), times ``t`` [s] (increasing, shape (n_t,)), the
-        deflection ``w`` at the points of :func:`febeam.viz.shapes.node_positions` [m]
-        (beam nodes, supported ones included; a chain's masses), shape (n_t, n_points),
-        time along axis 0, and a dict of ``Information`` entries.
+        deflection ``w`` at the points ``x`` [m], shape (n_t, n_points), time along axis 0,
+        and a dict of ``Information`` entries.
     path : str or path-like
         Output file, ending in ``.xdmf``.
     max_steps : int or None
@@ -200,6 +201,11 @@ def write_nodal_deflection_xdmf(
     heavy : {"auto", "hdf5", "xml"}
         Heavy data in ``<stem>.h5`` beside the file (``"hdf5"``; ``"auto"`` when h5py is
         installed) or inline (``"xml"``: one self-contained file).
+    x : ndarray, shape (n_points,), optional
+        Increasing positions [m] of the columns of ``w`` (e.g. ``Simulation.frame_x``, a
+        thinned set of nodes), joined by straight line cells; default the points of
+        :func:`febeam.viz.shapes.node_positions` (beam nodes, supported ones included; a
+        chain's masses).
 
     Returns
     -------
@@ -216,7 +222,12 @@ def write_nodal_deflection_xdmf(
 
     if not str(path).endswith(".xdmf"):
         raise AnalysisError(f"path must end in .xdmf, got {str(path)!r}")
-    points, cells = _points_cells(system)
+    if x is not None:
+        x = np.asarray(x, dtype=float)
+        if x.ndim != 1 or len(x) < 1 or not np.all(np.isfinite(x)) or np.any(np.diff(x) <= 0):
+            raise AnalysisError(f"x must be a 1-D array of increasing, finite positions [m], "
+                                f"got shape {x.shape}")
+    points, cells = _points_cells(system, x)
     out = []
     for entry in series:
         try:

@@ -108,9 +108,11 @@ class Trace:
     u : ndarray, shape (n_t, n_dof), optional
         Displacement of every DOF [m, rad], for the animated structure.
     w_nodes : ndarray, shape (n_t, n_points) or (n_frames, n_points), optional
-        Instead of ``u``: the deflection at the points of
-        :func:`~febeam.viz.shapes.node_positions` [m] (drawn straight between
-        nodes), at every time or at the times ``t[frame_index]``.
+        Instead of ``u``: the deflection at the points ``x_nodes`` [m] (drawn
+        straight between them), at every time or at the times ``t[frame_index]``.
+    x_nodes : ndarray, shape (n_points,), optional
+        Positions of the columns of ``w_nodes`` [m], increasing; default the
+        points of :func:`~febeam.viz.shapes.node_positions` (every node).
     frame_index : ndarray of int, shape (n_frames,), optional
         Time indices of the rows of ``w_nodes``.
     output : str
@@ -134,6 +136,7 @@ class Trace:
     load_at: float | None = None
     output_at: float | None = None
     load_unit: str = "N"
+    x_nodes: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         t = np.asarray(self.t, dtype=float)
@@ -164,6 +167,12 @@ class Trace:
             if w.ndim != 2 or w.shape[0] != rows:
                 raise AnalysisError(f"w_nodes must have shape ({rows}, n_points), got {w.shape}")
             object.__setattr__(self, "w_nodes", w)
+        if self.x_nodes is not None:
+            xn = np.asarray(self.x_nodes, dtype=float)
+            if self.w_nodes is None or xn.shape != (self.w_nodes.shape[1],) or np.any(np.diff(xn) <= 0):
+                raise AnalysisError("x_nodes must be increasing positions [m], one per column of w_nodes, got "
+                                    f"shape {xn.shape}")
+            object.__setattr__(self, "x_nodes", xn)
         if self.frame_index is not None:
             fi = np.asarray(self.frame_index, dtype=np.int64)
             if fi.ndim != 1 or (fi.size and (fi.min() < 0 or fi.max() >= len(t) or np.any(np.diff(fi) <= 0))):
@@ -180,12 +189,16 @@ class Trace:
         if self.u is not None:
             n_el = system.mesh.n_elements if system.mesh is not None else 1
             return smooth_deflection(system, self.u[rows], per_element=max(1, math.ceil(80 / n_el)))
-        x = node_positions(system)
+        x = self.points(system)
         if self.w_nodes is None or self.w_nodes.shape[1] != len(x):
             raise AnalysisError(f"w_nodes must have {len(x)} columns (the structure's nodes)")
         if self.frame_index is not None:
             rows = np.searchsorted(self.frame_index, rows)
         return x, self.w_nodes[rows]
+
+    def points(self, system: LinearSystem) -> np.ndarray:
+        """Positions [m] of the drawn points: ``x_nodes``, else those of :func:`~febeam.viz.shapes.node_positions`."""
+        return node_positions(system) if self.x_nodes is None else self.x_nodes
 
     @property
     def key(self) -> str:
@@ -548,7 +561,7 @@ def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale
     lane = BEAM_LANE * span * index
     color = PALETTE[index % len(PALETTE)]
     key = trace.key
-    xs = node_positions(system)
+    xs = trace.points(system) if trace.u is None else node_positions(system)
     paths = []
     ent_rest = f"{origin}/undeformed/{key}"
     rec.log(ent_rest, rr.LineStrips2D([_strip2d(xs, lane, np.zeros_like(xs))], colors=[GREY], radii=0.002 * span,

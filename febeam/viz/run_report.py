@@ -29,7 +29,7 @@ def traces(run) -> list[Trace]:
     # Trace computes e^(omega_i t) even when z and f are given (as here); on long records it overflows unused.
     with np.errstate(over="ignore"):
         return [Trace(omega_i=s.omega_i, t=s.t, x=s.x, F=s.load, z=s.z, f=s.f, w_nodes=s.w_frames,
-                      frame_index=s.frame_index, output=run.output.description, load_at=load_at,
+                      frame_index=s.frame_index, x_nodes=s.frame_x, output=run.output.description, load_at=load_at,
                       output_at=run.output.coordinate, load_unit=run.load_unit)
                 for s in run.simulations]
 
