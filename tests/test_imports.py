@@ -119,3 +119,12 @@ def test_every_public_name_and_subpackage_resolves():
 def test_unknown_attribute_is_an_attribute_error():
     with pytest.raises(AttributeError, match="no_such_name"):
         febeam.no_such_name  # noqa: B018
+
+
+def test_run_frames_do_not_load_scipy_signal():
+    # the frames of the bundled run (41 nodes, 3000 frames per omega_i) come from the block kernel and
+    # the modal coordinates: no lfilter
+    code = ("from febeam.model.modelfile import load_model\nfrom febeam.experiment.run import run_experiment\n"
+            f"run = run_experiment(load_model({str(MODELS / 'acrylic.toml')!r}), progress=False)\n"
+            "assert all(s.w_frames.shape == (3000, 41) for s in run.simulations)")
+    assert "scipy.signal" not in _loaded_after(code, ("scipy.signal",))
