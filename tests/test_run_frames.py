@@ -77,9 +77,11 @@ def test_frames_under_base_excitation(acrylic):
     tf = np.arange(0, 400) * 2e-4
     xs = node_positions(system)
     integrator = ExactModal(modes=modal_basis(system, load.signal.omega_max))
-    got = frame_deflection(system, load, tf, np.arange(len(xs)), integrator)
+    got = frame_deflection(system, load, tf, np.arange(len(xs)), integrator)  # 41 points: through the coordinates
     ref = _per_node(system, load, tf, xs, integrator, 0.0)
     assert np.abs(got - ref).max() <= 1e-12 * np.abs(ref).max()
+    few = frame_deflection(system, load, tf, np.array([0, 20, 40]), integrator)  # 3 points: through their rows
+    assert np.abs(few - ref[:, [0, 20, 40]]).max() <= 1e-12 * np.abs(ref).max()
 
 
 @pytest.mark.parametrize("n, most", [(2, 2), (41, 1000), (1000, 1000), (1001, 1000), (10001, 1000), (7, 3),

@@ -875,12 +875,12 @@ def _recurrence(out, lam, W, P, problem, windows, foh, kernels, eta, k_s, k_e, e
 
 
 def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kernel: str = "auto",
-         coordinates: bool = False) -> Solution:
+         weights: np.ndarray | None = None) -> Solution:
     """Modal histories and outputs at the samples ``0, every, 2 every, ...`` of ``problem.t``.
 
-    ``coordinates=True``: the outputs are the first-order coordinates themselves, ``Y = [Re eta, Im eta]``
-    (n_rows, 2 m), with no direct or static term (see :func:`dof_displacement`); ``problem``'s own
-    output maps are not read.
+    ``weights`` (m, n_cols), complex: the outputs are ``Y = Re(eta @ weights)`` instead of those of
+    ``problem``'s output maps (which are not read), with no direct or static term (see
+    :func:`dof_displacement`).
 
     The forced span is stepped exactly, by the block kernel (:mod:`febeam.numerics.block_response`:
     the outputs as matrix products per block of steps) when few outputs are asked for, else by the
@@ -897,9 +897,8 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
     eta0 = fm.x_from_state(problem.x0, problem.v0)
     n_out, n = problem.n_out, problem.system.n_dof
     fields = problem.field
-    if coordinates:
-        eye = np.eye(m)
-        W = np.concatenate([eye, -1j * eye], axis=1)  # Re(eta @ W) = [Re eta, Im eta]
+    if weights is not None:
+        W = np.asarray(weights, dtype=complex)
     else:
         coef = problem.Cd @ fm.Xo + lam * (problem.Cv @ fm.Xo) + lam * lam * (problem.Ca @ fm.Xo)  # (n_out, m)
         W = [coef.T]
@@ -929,7 +928,7 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
     counters = {"steps": n_t - 1, "factorizations": 0, "modes": fm.n_modes, "coordinates": m,
                 "modal_path": fm.kind, "omega_kept": fm.omega_kept, "static_solves": 0,
                 "forced_steps": k_e - k_s, "decimate": every, "kernel": "block" if blocks else "recurrence"}
-    if coordinates:
+    if weights is not None:
         return Solution(out, counters=counters)
     Y = out[:, :n_out].copy(order="F") if fields else out
     DB = fm.feed(B)  # direct acceleration per unit load
@@ -963,6 +962,11 @@ def _run(fm: FirstOrderModes, problem: Problem, hold: str, every: int = 1, kerne
     return Solution(Y, counters=counters)
 
 
+#: Most output columns :func:`dof_displacement` takes through the block kernel (its Toeplitz working set is
+#: ~130 kB per column); wider reads take the integrator's own kernel choice.
+BLOCK_COLUMNS = 256
+
+
 def dof_displacement(integrator: ExactModal, problem: Problem, dofs: np.ndarray) -> tuple[np.ndarray, dict]:
     """Displacement of a few DOFs at the returned samples, from the modal coordinates and the shapes' rows.
 
@@ -986,16 +990,21 @@ def dof_displacement(integrator: ExactModal, problem: Problem, dofs: np.ndarray)
     Notes
     -----
     The same sum as an output row selecting DOF d (``Cd = e_d``), without forming dense rows: the
-    coordinates come from the block kernel (matrix products, no ``lfilter``), 2 m columns whatever
-    the number of DOFs, and are multiplied by the k rows of the shapes.
+    recurrence is read through the narrower of the k rows of the shapes ``w_j X_dj`` and the 2 m
+    coordinates themselves (``[Re eta, Im eta]``, then multiplied by those rows), by the block kernel
+    (matrix products, no ``lfilter``) up to :data:`BLOCK_COLUMNS` columns.
     """
     dofs = np.asarray(dofs, dtype=np.int64)
     fm = integrator.first_order_modes(problem)
-    sol = _run(fm, problem, integrator.hold, integrator.decimate, kernel="block", coordinates=True)
     m = len(fm.lam)
     Wd = fm.weight[:, None] * fm.Xo[dofs].T  # (m, k)
-    Q = sol.Y
-    Y = Q[:, :m] @ Wd.real - Q[:, m:] @ Wd.imag
+    by_rows = len(dofs) <= 2 * m
+    eye = np.eye(m)
+    weights = Wd if by_rows else np.concatenate([eye, -1j * eye], axis=1)  # Re(eta @ [I, -iI]) = [Re eta, Im eta]
+    kernel = "block" if weights.shape[1] <= BLOCK_COLUMNS else integrator.kernel
+    sol = _run(fm, problem, integrator.hold, integrator.decimate, kernel=kernel, weights=weights)
+    Q = np.asarray(sol.Y)
+    Y = Q if by_rows else Q[:, :m] @ Wd.real - Q[:, m:] @ Wd.imag
     counters = dict(sol.counters)
     if fm.static is not None:
         RB = fm.static(problem.B)[dofs]  # (k, n_loads)
