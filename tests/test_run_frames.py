@@ -144,3 +144,24 @@ def test_run_on_a_large_mesh_writes_the_thinned_points(tmp_path, capsys):
     _, x, w = rrd_read.deflection(out / "run.rrd", "omega_i_0")
     assert w.shape == (anim["frames"], 751)
     np.testing.assert_allclose(x, points[:, 0], rtol=0, atol=1e-6)  # the recording stores float32
+
+
+def test_recording_draws_the_thinned_points_sent_in_parts(tmp_path, monkeypatch):
+    from febeam.viz import rerun_log
+    from febeam.viz.rerun_log import Trace, write_recording
+
+    system = load_model(MODELS / "acrylic.toml").system
+    xs = node_positions(system)
+    pts = np.array([0, 3, 17, 40])
+    t = np.arange(200) * 1e-3
+    fi = np.arange(0, 200, 2)
+    w = np.sin(np.outer(300.0 * t[fi], 1.0 + np.arange(4))) * 1e-3  # (100 frames, 4 points)
+    tr = Trace(omega_i=0.0, t=t, x=np.sin(t), F=np.cos(t), w_nodes=w, frame_index=fi, x_nodes=xs[pts])
+    monkeypatch.setattr(rerun_log, "FRAME_POINTS", 4 * 7)  # 7 frames per columnar call
+    info = write_recording(tmp_path / "r.rrd", system=system, traces=[tr])
+    frames, x, drawn = rrd_read.deflection(tmp_path / "r.rrd", tr.key)
+    np.testing.assert_array_equal(frames, np.arange(100))
+    np.testing.assert_allclose(x, xs[pts], rtol=1e-6)
+    np.testing.assert_allclose(drawn, info.deflection_scale * w, rtol=1e-5, atol=1e-7 * info.deflection_scale)
+    with pytest.raises(AnalysisError, match="x_nodes must be increasing"):
+        Trace(omega_i=0.0, t=t, x=np.sin(t), F=np.cos(t), w_nodes=w, frame_index=fi, x_nodes=xs[:3])

@@ -589,15 +589,24 @@ def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale
     if not trace.animated:
         return paths, 0
     keep = _frames(trace, max_frames, frame_dt)
-    xq, w = trace.deflection(system, keep)
-    strips = _strip2d(xq, lane, scale * w)
     ent = f"{origin}/deflection/{key}"
     rec.log(ent, rr.LineStrips2D.from_fields(colors=[color], radii=0.004 * span, draw_order=20.0),
             static=True, strict=True)
-    rec.send_columns(ent, indexes=[_time_column(trace.t[keep]), rr.TimeColumn("frame", sequence=np.arange(len(keep)))],
-                     columns=rr.LineStrips2D.columns(strips=strips), strict=True)
+    # a bounded number of points per columnar call: a fine mesh's frames are not copied whole at once
+    per = max(1, FRAME_POINTS // max(trace.points(system).size if trace.u is None else 1, 1))
+    for a in range(0, len(keep), per):
+        part = keep[a : a + per]
+        xq, w = trace.deflection(system, part)
+        strips = _strip2d(xq, lane, scale * w)
+        rec.send_columns(ent, indexes=[_time_column(trace.t[part]),
+                                       rr.TimeColumn("frame", sequence=np.arange(a, a + len(part)))],
+                         columns=rr.LineStrips2D.columns(strips=strips), strict=True)
     paths.append(ent)
     return paths, len(keep)
+
+
+#: Points of the animated deflection sent per columnar call (frames x points per frame).
+FRAME_POINTS = 1 << 18
 
 
 #: Most bars of one FRF bar chart.
