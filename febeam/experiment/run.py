@@ -33,7 +33,7 @@ from ..model.system import LinearSystem
 from ..numerics.exponential import UNDERFLOW_RATIO, exp_scaled, underflow_time
 from ..numerics.timegrid import check_sampling
 from ..progress import track
-from ..viz.shapes import MAX_DISPLAY_POINTS, display_points, node_dofs, node_positions
+from ..model.points import MAX_DISPLAY_POINTS, display_points, node_dofs, node_positions
 from ..transient import BaseExcitation, ExactModal, Output, PointForce, TransientResult, modal_basis, simulate, time_grid
 from ..transient.base import Problem
 from ..transient.modal import _take, dof_displacement
@@ -67,8 +67,8 @@ class Simulation:
     frame_index : ndarray of int, shape (n_frames,) or None
     frame_x : ndarray, shape (n_points,) or None
         Positions [m] of the columns of ``w_frames``: the points of
-        :func:`febeam.viz.shapes.node_positions` numbered ``frame_points`` (every one of them up to
-        :data:`febeam.viz.shapes.MAX_DISPLAY_POINTS`, else every k-th with both ends; the run's
+        :func:`febeam.model.points.node_positions` numbered ``frame_points`` (every one of them up to
+        :data:`febeam.model.points.MAX_DISPLAY_POINTS`, else every k-th with both ends; the run's
         notes say so).
     frame_points : ndarray of int, shape (n_points,) or None
         Indices of the columns of ``w_frames`` among the points of ``node_positions``.
@@ -480,7 +480,7 @@ def _qeff(H, search, signal: Signal):
 
 def frame_deflection(system: LinearSystem, load: PointForce | BaseExcitation, tf: np.ndarray,
                      points: np.ndarray, integrator: ExactModal, omega_i: float = 0.0) -> np.ndarray:
-    """Deflection x at some points of :func:`febeam.viz.shapes.node_positions` at the times ``tf`` [m].
+    """Deflection x at some points of :func:`febeam.model.points.node_positions` at the times ``tf`` [m].
 
     Parameters
     ----------

@@ -37,7 +37,7 @@ class Location:
     coordinate : float or None
         Position along the structure [m] (a beam's DOF label: its node's
         position), or on a system without a mesh the DOF number 1, 2, ...
-        (the abscissa of :func:`febeam.viz.shapes.node_positions`).
+        (the abscissa of :func:`febeam.model.points.node_positions`).
     vector : ndarray, shape (n_dof,)
         Read-only row ``c`` with ``w = c @ u`` [-]; also the load vector of a
         unit point force (or moment, on a rotation DOF) at the point.

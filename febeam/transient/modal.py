@@ -968,7 +968,7 @@ BLOCK_COLUMNS = 256
 
 
 def dof_displacement(integrator: ExactModal, problem: Problem, dofs: np.ndarray) -> tuple[np.ndarray, dict]:
-    """Displacement of a few DOFs at the returned samples, from the modal coordinates and the shapes' rows.
+    r"""Displacement of a few DOFs at the returned samples, from the modal coordinates and the shapes' rows.
 
     Parameters
     ----------
