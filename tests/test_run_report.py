@@ -53,3 +53,34 @@ def test_a_failure_in_the_forked_process_is_raised_here():
         run_report._written_in_fork({"broken": broken}, {"fine": lambda: "here"})
     with pytest.raises(AnalysisError, match="processes must be 1 or 2, got 3"):
         run_report.run_figures(None, ".", processes=3)
+
+
+@pytest.mark.skipif(not run_report._can_fork(), reason="the figure process is forked on Linux only")
+def test_meanwhile_runs_here_while_the_child_draws(tmp_path):
+    # the caller's other work runs once, in this process (its pid), before the child's figures are collected
+    import os
+    import time
+
+    events = []
+
+    def slow_child():
+        time.sleep(0.5)
+        return tmp_path / "child"
+
+    def meanwhile():
+        events.append((os.getpid(), time.monotonic()))
+
+    t0 = time.monotonic()
+    done = run_report._written_in_fork({"child": slow_child}, {"here": lambda: tmp_path / "here"}, meanwhile)
+    assert done == {"child": tmp_path / "child", "here": tmp_path / "here"}
+    assert len(events) == 1 and events[0][0] == os.getpid()
+    assert events[0][1] - t0 < 0.4  # not after the child's half second
+
+
+def test_a_failure_meanwhile_stops_the_figures_and_is_raised(short_run, tmp_path):
+    def broken():
+        raise OSError("disk full while writing the recording")
+
+    for processes in (1, 2):
+        with pytest.raises(OSError, match="disk full"):
+            run_report.run_figures(short_run, tmp_path, processes=processes, meanwhile=broken)

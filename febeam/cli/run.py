@@ -120,38 +120,47 @@ def _run_into(args: argparse.Namespace, model, folder: Path, run_experiment) -> 
                        ("{}", "{:.6g}", "{:.5g}", "{:.6g}", "{:.5g}")), file=out)
 
     files: dict[str, Path] = {}
+    others: dict[str, Path] = {}
+
+    def write_the_rest() -> None:
+        """The recording, the mode and deflection files: written while the figure process draws."""
+        if not args.no_rerun:
+            from ..viz.run_report import record_run
+
+            info = record_run(result, Path(args.rerun) if args.rerun else folder / "run.rrd", spawn=args.spawn,
+                              model_lines=model.report())
+            others["rerun"] = info.path
+            if args.spawn and not info.spawned:
+                print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
+        if result.system.mesh is not None:
+            from ..viz.export import write_modes_vtu
+
+            others["modes_vtu"] = write_modes_vtu(result.system, result.modal, folder / "modes.vtu")
+        animated = [s for s in result.simulations if s.w_frames is not None]
+        if animated:
+            from ..viz.export import write_nodal_deflection_xdmf
+            from ..viz.rerun_log import omega_i_key
+
+            # one file per run: ParaView's Xdmf3 reader merges several temporal collections of one file into a
+            # single unnamed block, so the runs would be drawn on top of each other
+            for s in animated:
+                key = omega_i_key(s.omega_i)
+                series = [(f"omega_i = {s.omega_i:.6g} rad/s", s.t[s.frame_index], s.w_frames,
+                           {"omega_i": f"{s.omega_i!r} rad/s"})]
+                path = write_nodal_deflection_xdmf(result.system, series, folder / f"deflection_{key}.xdmf",
+                                                   max_steps=None, x=s.frame_x)
+                others[f"deflection_xdmf_{key}"] = path
+                if path.with_suffix(".h5").exists():  # its heavy data (HDF5, when h5py is installed)
+                    others[f"deflection_h5_{key}"] = path.with_suffix(".h5")
+        others["timeseries"] = _write_timeseries(result, folder / "timeseries.npz")
+
     if not args.no_figures:
         from ..viz.run_report import run_figures
 
-        files.update(run_figures(result, folder))
-    if not args.no_rerun:
-        from ..viz.run_report import record_run
-
-        info = record_run(result, Path(args.rerun) if args.rerun else folder / "run.rrd", spawn=args.spawn,
-                          model_lines=model.report())
-        files["rerun"] = info.path
-        if args.spawn and not info.spawned:
-            print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
-    if result.system.mesh is not None:
-        from ..viz.export import write_modes_vtu
-
-        files["modes_vtu"] = write_modes_vtu(result.system, result.modal, folder / "modes.vtu")
-    animated = [s for s in result.simulations if s.w_frames is not None]
-    if animated:
-        from ..viz.export import write_nodal_deflection_xdmf
-        from ..viz.rerun_log import omega_i_key
-
-        # one file per run: ParaView's Xdmf3 reader merges several temporal collections of one file into a
-        # single unnamed block, so the runs would be drawn on top of each other
-        for s in animated:
-            key = omega_i_key(s.omega_i)
-            path = write_nodal_deflection_xdmf(result.system, [(f"omega_i = {s.omega_i:.6g} rad/s", s.t[s.frame_index],
-                                                                s.w_frames, {"omega_i": f"{s.omega_i!r} rad/s"})],
-                                               folder / f"deflection_{key}.xdmf", max_steps=None, x=s.frame_x)
-            files[f"deflection_xdmf_{key}"] = path
-            if path.with_suffix(".h5").exists():  # its heavy data (HDF5, when h5py is installed)
-                files[f"deflection_h5_{key}"] = path.with_suffix(".h5")
-    files["timeseries"] = _write_timeseries(result, folder / "timeseries.npz")
+        files.update(run_figures(result, folder, meanwhile=write_the_rest))
+    else:
+        write_the_rest()
+    files.update(others)  # the figures first, as before
     summary = _summary(result, model, files)
     files["summary"] = folder / "summary.json"
     summary["files"]["summary"] = str(files["summary"])

@@ -133,7 +133,8 @@ def _theory_envelope(run, t: np.ndarray):
     return amp * t * np.exp(-best.omega_i * t), amp / (math.e * best.omega_i), 1.0 / best.omega_i
 
 
-def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None) -> dict[str, Path]:
+def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
+                meanwhile: Callable[[], object] | None = None) -> dict[str, Path]:
     """Write the run's figures (PNG) into ``folder``; return {name: path}.
 
     ``frf.png`` (normalised amplitude-frequency curves of every omega_i, with
@@ -156,6 +157,12 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None)
         computes the Q_eff sweep and draws the rest (the same PNGs, byte
         for byte).  Default: 2 where that is safe and can help (Linux, this
         process runs a single thread, two CPUs are available), else 1.
+    meanwhile : callable, optional
+        Other work of the caller (writing the run's other files, say), called
+        once with no arguments in this process: after this process's figures
+        and while the forked copy still draws, or after all figures with one
+        process.  Its result is ignored; an exception it raises stops the
+        figure process and propagates.
     """
     if processes not in (None, 1, 2):
         raise AnalysisError(f"processes must be 1 or 2, got {processes!r}")
@@ -163,13 +170,16 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None)
     if processes is None:
         processes = 2 if _can_fork() else 1
     if processes == 1:
-        return {name: write() for name, write in writers.items()}
+        done = {name: write() for name, write in writers.items()}
+        if meanwhile is not None:
+            meanwhile()
+        return done
     import matplotlib.backends.backend_agg  # noqa: F401 -- imported once, before the fork, not by each process
     import matplotlib.figure  # noqa: F401
 
     elsewhere = [n for n in ("modes", "poles", "response", "response_reference") if n in writers]
     done = _written_in_fork({n: writers[n] for n in elsewhere},
-                            {n: w for n, w in writers.items() if n not in elsewhere})
+                            {n: w for n, w in writers.items() if n not in elsewhere}, meanwhile)
     return {name: done[name] for name in writers}
 
 
@@ -184,8 +194,10 @@ def _can_fork() -> bool:
             and len(os.sched_getaffinity(0)) >= 2)
 
 
-def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Callable[[], Path]]) -> dict[str, Path]:
-    """Call the writers ``there`` in a forked child and those ``here`` meanwhile; {name: path} of all."""
+def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Callable[[], Path]],
+                     meanwhile: Callable[[], object] | None = None) -> dict[str, Path]:
+    """Call the writers ``there`` in a forked child and those ``here``, then ``meanwhile()``, in this process
+    while it draws; {name: path} of all."""
     import multiprocessing
 
     ctx = multiprocessing.get_context("fork")
@@ -207,6 +219,8 @@ def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Calla
     status = None
     try:
         done = {name: write() for name, write in here.items()}
+        if meanwhile is not None:
+            meanwhile()
         try:
             status, value = receive.recv()
         except EOFError:
