@@ -66,22 +66,6 @@ def run_child(duration: float, decimate: int) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def lfilter_rate(n: int, repeat: int = 5) -> float:
-    """Samples per second of ``lfilter([1], [1, -mu], u, zi)`` on one complex coordinate of ``n`` samples."""
-    import numpy as np
-    import scipy.signal as ssig
-
-    rng = np.random.default_rng(0)
-    u = rng.standard_normal(n) + 1j * rng.standard_normal(n)
-    mu = np.exp((-2.0 + 593j) * DT)
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        ssig.lfilter([1.0], [1.0, -mu], u, zi=np.array([0j]))
-        best = min(best, time.perf_counter() - t0)
-    return n / best
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="2 and 20 s records only")
@@ -118,7 +102,9 @@ def main(argv=None) -> int:
         print(f"{duration:10g} {every:5d} {r['steps']:11d} {r['wall']:9.3f} {1e9 * per_step:8.2f} "
               f"{per_step / base:6.2f} {r['traced'] / 1e6:11.2f} {r['traced'] / r['steps']:7.2f} "
               f"{r['traced'] / r['samples']:8.1f} {r['rss'] / 1e6:9.1f}")
-    bare = lfilter_rate(200_000)
+    from validation.benchmarks.transient import lfilter_rate  # one measure of the bare recurrence, both benchmarks
+
+    bare = lfilter_rate(200_000, 5)
     if rows:
         r = rows[0]
         rate = r["coordinates"] * r["steps"] / r["wall"]
