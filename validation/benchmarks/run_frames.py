@@ -23,9 +23,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import statistics
 import tempfile
-import time
 import tracemalloc
 from dataclasses import replace
 from pathlib import Path
@@ -71,15 +69,6 @@ def _routes(model):
     return per_node, frames, len(tf), plan.frame_points
 
 
-def _time(fn, repeat: int) -> tuple[float, np.ndarray]:
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
-
-
 def _traced(fn) -> int:
     tracemalloc.start()
     fn()
@@ -89,6 +78,8 @@ def _traced(fn) -> int:
 
 
 def main(argv=None) -> None:
+    from validation.benchmarks.transient import median_time  # the timing the other benchmarks use
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="40 and 1000 elements only")
     parser.add_argument("--repeat", type=int, default=3, help="timed runs per route (median)")
@@ -100,8 +91,8 @@ def main(argv=None) -> None:
     for n in meshes:
         per_node, frames, n_frames, points = _routes(_model(n))
         n_points = len(points)
-        t_old, w_old = _time(per_node, args.repeat)
-        t_new, w_new = _time(frames, args.repeat)
+        t_old, w_old = median_time(per_node, args.repeat)
+        t_new, w_new = median_time(frames, args.repeat)
         w_old = w_old[:, points]
         diff = np.abs(w_new - w_old).max() / np.abs(w_old).max()
         m_old, m_new = _traced(per_node) / 2**20, _traced(frames) / 2**20
