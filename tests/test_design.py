@@ -152,7 +152,7 @@ def test_a_realisation_is_what_measure_records(sdof):
     chain = sdof.measurement
     sensor = D._response_sensor(chain)
     wi = float(plan.poles.omega_i[0])
-    node, _ = D._simulate_node(sdof.system, plan, wi, sensor, D._clean_chain(chain))
+    node, _ = D._simulate_node(sdof.system, plan, wi, sensor, chain.noise_free().with_force())
     got, clipped = D._realisation(chain, {wi: node}, np.array([wi]), wi, 1.0, 1.0 / plan.dt,
                                   np.random.default_rng((0, 1, 5)))
     ref = measure(plan.t, {"velocity": node.motion["velocity"], "force": node.motion["force"]}, chain,

@@ -55,7 +55,6 @@ from ..frequency.theory import record_limit
 from ..measurement import (MeasurementChain, Processed, best_processing, measure, paper_processing,
                            transfer_function, usable_record)
 from ..measurement.measure import _digitise, _noise
-from ..measurement.noise import NO_NOISE
 from ..measurement.sensors import MOTION_QUANTITIES, Sensor
 from ..numerics.analytic import hilbert_envelope
 from ..numerics.exponential import exp_scaled
@@ -378,14 +377,6 @@ def _n_freq(lo: float, hi: float, T: float) -> int:
     return int(min(max(round((hi - lo) / (2 * math.pi / T / 16)) + 1, 401), 20001))
 
 
-def _clean_chain(chain: MeasurementChain) -> MeasurementChain:
-    """The chain without noise and ADC range, with a force channel (ideal when the chain has none)."""
-    sensors = [dataclasses.replace(s, noise=NO_NOISE, full_scale=None) for s in chain.sensors]
-    if not any(s.quantity == "force" for s in sensors):
-        sensors.append(Sensor("force", "drive", name="force"))
-    return MeasurementChain(tuple(sensors), chain.acquisition, chain.processing)
-
-
 @dataclass(frozen=True, eq=False)
 class _Node:
     """One simulated decay exponent: the noise-free record through the chain and the ideal Q_eff."""
@@ -576,7 +567,7 @@ def _design_mode(model, chain, K, *, n_mc, seed, drive, extra, n_grid, zeta_sd, 
     if t_b is None:
         raise AnalysisError("design reads Q_eff of a tone burst; the file's [experiment] signal is \"cf\" (a "
                             "continuous drive gives one spectral line per run: sweep omega0 with `febeam sweep`)")
-    clean = _clean_chain(chain)
+    clean = chain.noise_free().with_force()  # no noise, no ADC range; an ideal force channel if none
     force_name = next((s.name for s in chain.sensors if s.quantity == "force"), "force")
 
     # 1. the planner's setting, omega_i*: the drive amplitude, the peaks, the usable record

@@ -55,7 +55,7 @@ def main(argv=None) -> int:
     plan = D._run._plan(model, (), None, None, None, False, 1, 16)
     chain = model.measurement
     sensor = D._response_sensor(chain)
-    clean = D._clean_chain(chain)
+    clean = chain.noise_free().with_force()
     wi = m.omega_i_star
 
     cpu_run, wall_run, (node, (t_rec, _, _)) = _timed(
