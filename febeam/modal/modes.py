@@ -225,8 +225,9 @@ _SOLVED: "weakref.WeakKeyDictionary[LinearSystem, dict]" = weakref.WeakKeyDictio
 def _solve(system: LinearSystem, n: int, method: str, sigma: float | None) -> ModalResult:
     """The eigensolve behind :func:`modes` (arguments already checked)."""
     n_dof = system.n_dof
+    beam = method in ("auto", "flexibility") and accepts(system)  # digests K: asked once
     if method == "auto":
-        if accepts(system) and n < n_dof - 2 and n_dof >= 12:
+        if beam and n < n_dof - 2 and n_dof >= 12:
             method = "flexibility"
         elif n_dof <= DENSE_LIMIT or n >= n_dof - 1:
             method = "dense"
@@ -244,7 +245,7 @@ def _solve(system: LinearSystem, n: int, method: str, sigma: float | None) -> Mo
         lam, vec = lam[order], vec[:, order]
         omega = np.sqrt(np.clip(lam, 0.0, None))
     else:
-        if not accepts(system):
+        if not beam:
             raise AnalysisError("method='flexibility' needs a beam system of Euler–Bernoulli elements "
                                 f"(built by febeam.Beam) whose K is still its mesh's own (not replaced), got "
                                 f"{system.name!r}; use method='shift-invert' or 'dense'")
