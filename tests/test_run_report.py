@@ -46,17 +46,20 @@ def test_figures_drawn_in_a_forked_process_are_those_drawn_here(short_run, tmp_p
 
 
 def test_a_failure_in_the_forked_process_is_raised_here():
+    import time
+
     def broken():
         raise ZeroDivisionError("in the child")
 
+    # this process is busy meanwhile, so the child takes the broken writer first
     with pytest.raises(ZeroDivisionError, match="in the child"):
-        run_report._written_in_fork({"broken": broken}, {"fine": lambda: "here"})
+        run_report._written_in_fork({"broken": broken, "fine": lambda: "here"}, lambda: time.sleep(0.3))
     with pytest.raises(AnalysisError, match="processes must be 1 or 2, got 3"):
         run_report.run_figures(None, ".", processes=3)
 
 
 @pytest.mark.skipif(not run_report._can_fork(), reason="the figure process is forked on Linux only")
-def test_meanwhile_runs_here_while_the_child_draws(tmp_path):
+def test_meanwhile_runs_here_first_while_the_child_draws(tmp_path):
     # the caller's other work runs once, in this process (its pid), before the child's figures are collected
     import os
     import time
@@ -69,12 +72,36 @@ def test_meanwhile_runs_here_while_the_child_draws(tmp_path):
 
     def meanwhile():
         events.append((os.getpid(), time.monotonic()))
+        time.sleep(0.1)  # the child takes the first writer meanwhile
 
     t0 = time.monotonic()
-    done = run_report._written_in_fork({"child": slow_child}, {"here": lambda: tmp_path / "here"}, meanwhile)
+    done = run_report._written_in_fork({"child": slow_child, "here": lambda: tmp_path / "here"}, meanwhile)
     assert done == {"child": tmp_path / "child", "here": tmp_path / "here"}
     assert len(events) == 1 and events[0][0] == os.getpid()
     assert events[0][1] - t0 < 0.4  # not after the child's half second
+
+
+@pytest.mark.skipif(not run_report._can_fork(), reason="the figure process is forked on Linux only")
+def test_both_processes_draw_and_every_figure_is_drawn_once(tmp_path):
+    # each writer leaves a file named after itself holding the pid that drew it: the two processes share the
+    # list, each taking the next writer not taken, so with equal writers both draw and none is drawn twice
+    import os
+    import time
+
+    def writer(name):
+        def write():
+            path = tmp_path / name
+            with open(path, "x") as f:  # "x": a second write of the same figure fails
+                f.write(str(os.getpid()))
+            time.sleep(0.15)
+            return path
+        return write
+
+    names = [f"w{k}" for k in range(8)]
+    done = run_report._written_in_fork({n: writer(n) for n in names})
+    assert sorted(done) == names and all(done[n] == tmp_path / n for n in names)
+    pids = {(tmp_path / n).read_text() for n in names}
+    assert str(os.getpid()) in pids and len(pids) == 2
 
 
 def test_a_failure_meanwhile_stops_the_figures_and_is_raised(short_run, tmp_path):

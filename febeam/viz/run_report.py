@@ -152,16 +152,16 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
     folder : str or path-like
         Existing folder to write into.
     processes : int, optional
-        1: draw every figure in this process.  2: draw the model and
-        response figures in a forked copy of this process while this one
-        computes the Q_eff sweep and draws the rest (the same PNGs, byte
-        for byte).  Default: 2 where that is safe and can help (Linux, this
-        process runs a single thread, two CPUs are available), else 1.
+        1: draw every figure in this process.  2: draw them in this process
+        and a forked copy of it, each taking the next figure not yet taken,
+        the costliest first (the same PNGs, byte for byte).  Default: 2
+        where that is safe and can help (Linux, this process runs a single
+        thread, two CPUs are available), else 1.
     meanwhile : callable, optional
         Other work of the caller (writing the run's other files, say), called
-        once with no arguments in this process: after this process's figures
-        and while the forked copy still draws, or after all figures with one
-        process.  Its result is ignored; an exception it raises stops the
+        once with no arguments in this process: first, while the forked copy
+        draws, then this process draws what is left; or after all figures with
+        one process.  Its result is ignored; an exception it raises stops the
         figure process and propagates.
     """
     if processes not in (None, 1, 2):
@@ -177,10 +177,15 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
     import matplotlib.backends.backend_agg  # noqa: F401 -- imported once, before the fork, not by each process
     import matplotlib.figure  # noqa: F401
 
-    elsewhere = [n for n in ("modes", "poles", "response", "response_reference") if n in writers]
-    done = _written_in_fork({n: writers[n] for n in elsewhere},
-                            {n: w for n, w in writers.items() if n not in elsewhere}, meanwhile)
+    first = [n for n in COSTLIEST_FIRST if n in writers] + [n for n in writers if n not in COSTLIEST_FIRST]
+    done = _written_in_fork({n: writers[n] for n in first}, meanwhile)
     return {name: done[name] for name in writers}
+
+
+#: The figures of :func:`figure_writers`, costliest first (CPU of each, measured on ``febeam run
+#: models/acrylic.toml``): the two processes take them in this order, so the last to finish waits for
+#: at most one of the cheap ones.
+COSTLIEST_FIRST = ("response_reference", "response", "qeff", "envelope", "frf", "modes", "poles")
 
 
 def _can_fork() -> bool:
@@ -194,18 +199,34 @@ def _can_fork() -> bool:
             and len(os.sched_getaffinity(0)) >= 2)
 
 
-def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Callable[[], Path]],
+def _written_in_fork(writers: dict[str, Callable[[], Path]],
                      meanwhile: Callable[[], object] | None = None) -> dict[str, Path]:
-    """Call the writers ``there`` in a forked child and those ``here``, then ``meanwhile()``, in this process
-    while it draws; {name: path} of all."""
+    """Call every writer once, in this process or in a forked child; {name: path} of all.
+
+    The child starts drawing at once; this process calls ``meanwhile()`` first.  Each process then
+    takes the next writer nobody has taken (in the order of ``writers``) until none is left.
+    """
     import multiprocessing
 
     ctx = multiprocessing.get_context("fork")
+    names = list(writers)
+    taken = ctx.Value("i", 0)  # how many writers have been taken, by either process (shared memory)
+
+    def draw() -> dict[str, Path]:
+        done = {}
+        while True:
+            with taken.get_lock():
+                k = taken.value
+                taken.value = k + 1
+            if k >= len(names):
+                return done
+            done[names[k]] = writers[names[k]]()
+
     receive, send = ctx.Pipe(duplex=False)
 
     def child() -> None:
         try:
-            result = ("ok", {name: write() for name, write in there.items()})
+            result = ("ok", draw())
         except BaseException as exc:  # noqa: BLE001 -- every failure goes back to the parent
             result = ("error", exc)
         try:
@@ -218,9 +239,9 @@ def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Calla
     send.close()  # the child holds the only writing end: its death ends receive.recv() with EOFError
     status = None
     try:
-        done = {name: write() for name, write in here.items()}
         if meanwhile is not None:
             meanwhile()
+        done = draw()
         try:
             status, value = receive.recv()
         except EOFError:
@@ -231,7 +252,7 @@ def _written_in_fork(there: dict[str, Callable[[], Path]], here: dict[str, Calla
         proc.join()
         receive.close()
     if status == "error":
-        raise value or AnalysisError(f"the process drawing {', '.join(there)} ended without a result "
+        raise value or AnalysisError(f"the process drawing figures ended without a result "
                                      f"(exit code {proc.exitcode})")
     return {**done, **value}
 
