@@ -111,3 +111,23 @@ def test_a_failure_meanwhile_stops_the_figures_and_is_raised(short_run, tmp_path
     for processes in (1, 2):
         with pytest.raises(OSError, match="disk full"):
             run_report.run_figures(short_run, tmp_path, processes=processes, meanwhile=broken)
+
+
+def test_the_callers_files_are_written_once_after_the_figures(short_run, tmp_path):
+    def writer(name):
+        def write():
+            path = tmp_path / name
+            with open(path, "x") as f:  # a second write of the same file fails
+                f.write(name)
+            return path
+        return write
+
+    for processes in (1, 2):
+        folder = tmp_path / str(processes)
+        folder.mkdir()
+        also = {f"{processes}_a": writer(f"{processes}_a"), f"{processes}_b": writer(f"{processes}_b")}
+        done = run_report.run_figures(short_run, folder, processes=processes, also=also)
+        assert list(done)[-2:] == list(also) and len(done) == 9
+        assert all(done[n] == tmp_path / n and done[n].read_text() == n for n in also)
+    with pytest.raises(AnalysisError, match=r"also has the names of figures: \['frf'\]"):
+        run_report.run_figures(short_run, tmp_path, also={"frf": writer("x")})

@@ -60,6 +60,41 @@ def _write_timeseries(run, path: Path) -> Path:
     return write_records(path, records)
 
 
+def _file_writers(run, folder: Path) -> dict:
+    """{name: write} of the run's files other than the figures and the recording: ``modes.vtu``, one
+    deflection XDMF per animated run and ``timeseries.npz``; each ``write()`` writes its file and returns
+    its path (any process may call it)."""
+    writers = {}
+    if run.system.mesh is not None:
+        def vtu() -> Path:
+            from ..viz.export import write_modes_vtu
+
+            return write_modes_vtu(run.system, run.modal, folder / "modes.vtu")
+        writers["modes_vtu"] = vtu
+
+    def deflection(s, key: str):
+        def write() -> Path:
+            from ..viz.export import write_nodal_deflection_xdmf
+
+            series = [(f"omega_i = {s.omega_i:.6g} rad/s", s.t[s.frame_index], s.w_frames,
+                       {"omega_i": f"{s.omega_i!r} rad/s"})]
+            return write_nodal_deflection_xdmf(run.system, series, folder / f"deflection_{key}.xdmf",
+                                               max_steps=None, x=s.frame_x)
+        return write
+
+    animated = [s for s in run.simulations if s.w_frames is not None]
+    if animated:
+        from ..viz.rerun_log import omega_i_key
+
+        # one file per run: ParaView's Xdmf3 reader merges several temporal collections of one file into a
+        # single unnamed block, so the runs would be drawn on top of each other
+        for s in animated:
+            key = omega_i_key(s.omega_i)
+            writers[f"deflection_xdmf_{key}"] = deflection(s, key)
+    writers["timeseries"] = lambda: _write_timeseries(run, folder / "timeseries.npz")
+    return writers
+
+
 def _animation(run) -> dict | None:
     """Frames and points of the animated deflection (the XDMF files' and the recording's), or None."""
     from ..viz.shapes import node_positions
@@ -120,47 +155,36 @@ def _run_into(args: argparse.Namespace, model, folder: Path, run_experiment) -> 
                        ("{}", "{:.6g}", "{:.5g}", "{:.6g}", "{:.5g}")), file=out)
 
     files: dict[str, Path] = {}
-    others: dict[str, Path] = {}
+    recording: dict[str, Path] = {}
 
-    def write_the_rest() -> None:
-        """The recording, the mode and deflection files: written while the figure process draws."""
-        if not args.no_rerun:
-            from ..viz.run_report import record_run
+    def write_recording() -> None:
+        """The Rerun recording: written in this process (Rerun runs threads of its own) while the figures
+        are drawn in another."""
+        if args.no_rerun:
+            return
+        from ..viz.run_report import record_run
 
-            info = record_run(result, Path(args.rerun) if args.rerun else folder / "run.rrd", spawn=args.spawn,
-                              model_lines=model.report())
-            others["rerun"] = info.path
-            if args.spawn and not info.spawned:
-                print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
-        if result.system.mesh is not None:
-            from ..viz.export import write_modes_vtu
+        info = record_run(result, Path(args.rerun) if args.rerun else folder / "run.rrd", spawn=args.spawn,
+                          model_lines=model.report())
+        recording["rerun"] = info.path
+        if args.spawn and not info.spawned:
+            print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
 
-            others["modes_vtu"] = write_modes_vtu(result.system, result.modal, folder / "modes.vtu")
-        animated = [s for s in result.simulations if s.w_frames is not None]
-        if animated:
-            from ..viz.export import write_nodal_deflection_xdmf
-            from ..viz.rerun_log import omega_i_key
-
-            # one file per run: ParaView's Xdmf3 reader merges several temporal collections of one file into a
-            # single unnamed block, so the runs would be drawn on top of each other
-            for s in animated:
-                key = omega_i_key(s.omega_i)
-                series = [(f"omega_i = {s.omega_i:.6g} rad/s", s.t[s.frame_index], s.w_frames,
-                           {"omega_i": f"{s.omega_i!r} rad/s"})]
-                path = write_nodal_deflection_xdmf(result.system, series, folder / f"deflection_{key}.xdmf",
-                                                   max_steps=None, x=s.frame_x)
-                others[f"deflection_xdmf_{key}"] = path
-                if path.with_suffix(".h5").exists():  # its heavy data (HDF5, when h5py is installed)
-                    others[f"deflection_h5_{key}"] = path.with_suffix(".h5")
-        others["timeseries"] = _write_timeseries(result, folder / "timeseries.npz")
-
+    writers = _file_writers(result, folder)
     if not args.no_figures:
         from ..viz.run_report import run_figures
 
-        files.update(run_figures(result, folder, meanwhile=write_the_rest))
+        done = run_figures(result, folder, meanwhile=write_recording, also=writers)
     else:
-        write_the_rest()
-    files.update(others)  # the figures first, as before
+        write_recording()
+        done = {name: write() for name, write in writers.items()}
+    files.update({name: path for name, path in done.items() if name not in writers})  # the figures first
+    files.update(recording)
+    for name in writers:
+        files[name] = done[name]
+        heavy = done[name].with_suffix(".h5")
+        if name.startswith("deflection_xdmf_") and heavy.exists():  # its heavy data (HDF5, with h5py)
+            files[name.replace("_xdmf_", "_h5_")] = heavy
     summary = _summary(result, model, files)
     files["summary"] = folder / "summary.json"
     summary["files"]["summary"] = str(files["summary"])

@@ -134,8 +134,9 @@ def _theory_envelope(run, t: np.ndarray):
 
 
 def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
-                meanwhile: Callable[[], object] | None = None) -> dict[str, Path]:
-    """Write the run's figures (PNG) into ``folder``; return {name: path}.
+                meanwhile: Callable[[], object] | None = None,
+                also: dict[str, Callable[[], Path]] | None = None) -> dict[str, Path]:
+    """Write the run's figures (PNG) into ``folder``, and the caller's files ``also``; return {name: path}.
 
     ``frf.png`` (normalised amplitude-frequency curves of every omega_i, with
     Q_eff in the legend, the record length and resolution) is the headline
@@ -163,14 +164,22 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
         draws, then this process draws what is left; or after all figures with
         one process.  Its result is ignored; an exception it raises stops the
         figure process and propagates.
+    also : dict, optional
+        {name: write} of the caller's other files: each ``write()`` writes
+        one and returns its path, in whichever process is free after the
+        figures (so it must not depend on state either process changes).
+        Their paths come after the figures' in the returned dict.
     """
     if processes not in (None, 1, 2):
         raise AnalysisError(f"processes must be 1 or 2, got {processes!r}")
     writers = figure_writers(run, folder)
+    also = dict(also or {})
+    if set(also) & set(writers):
+        raise AnalysisError(f"also has the names of figures: {sorted(set(also) & set(writers))}")
     if processes is None:
         processes = 2 if _can_fork() else 1
     if processes == 1:
-        done = {name: write() for name, write in writers.items()}
+        done = {name: write() for name, write in {**writers, **also}.items()}
         if meanwhile is not None:
             meanwhile()
         return done
@@ -178,8 +187,8 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
     import matplotlib.figure  # noqa: F401
 
     first = [n for n in COSTLIEST_FIRST if n in writers] + [n for n in writers if n not in COSTLIEST_FIRST]
-    done = _written_in_fork({n: writers[n] for n in first}, meanwhile)
-    return {name: done[name] for name in writers}
+    done = _written_in_fork({**{n: writers[n] for n in first}, **also}, meanwhile)
+    return {name: done[name] for name in [*writers, *also]}
 
 
 #: The figures of :func:`figure_writers`, costliest first (CPU of each, measured on ``febeam run
