@@ -142,6 +142,9 @@ class Trace:
         t = np.asarray(self.t, dtype=float)
         if t.ndim != 1 or len(t) < 2:
             raise AnalysisError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+        if not np.all(np.isfinite(t)):
+            raise AnalysisError(f"t must hold finite times [s], got {t[~np.isfinite(t)][0]!r} at index "
+                                f"{int(np.flatnonzero(~np.isfinite(t))[0])}")
         object.__setattr__(self, "t", t)
         for name in ("x", "F", "z", "f"):
             v = getattr(self, name)
@@ -845,14 +848,68 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
 
 
 # ------------------------------------------------------------ whole files
+def _turns(y: np.ndarray) -> np.ndarray:
+    """Indices of the samples of ``y`` that are not inside a run of equal values: the line through them is
+    the line through all (nan != nan, so a gap is never dropped)."""
+    turns = np.ones(len(y), dtype=bool)
+    turns[1:-1] = (y[1:-1] != y[:-2]) | (y[1:-1] != y[2:])
+    return np.flatnonzero(turns)
+
+
 def _decimate(t: np.ndarray, values: np.ndarray, max_samples: int | None) -> np.ndarray:
-    """Indices of at most ``max_samples`` samples of a series that keep its every extreme: the first, last,
-    lowest and highest of each of ``max_samples // 4`` spans of time (a stride would miss the peaks)."""
+    """Indices, in time order, of at most ``max_samples`` samples of a series that draw the same line.
+
+    First a sample whose two neighbours hold the same value as itself is
+    dropped: the line through the rest is the same (a record that rests at
+    zero after a burst needs two samples for the rest).  If more than
+    ``max_samples`` remain, every extreme is kept: the time axis is cut into
+    ``max_samples // 4`` equal spans, each keeping its first, last, lowest and
+    highest sample (:func:`~febeam.viz.line_extremes.column_extremes`; a
+    stride would miss the peaks), and the runs that this leaves are dropped
+    again.  When some values are not finite, the spans are
+    ``max_samples // 5``, laid over the finite samples, and each also keeps
+    its first non-finite sample, so that the gap it makes in the line stays.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times [s], finite (in any order; the series is taken in time order).
+    values : ndarray, shape (n,)
+        The series (any unit).
+    max_samples : int or None
+        Most samples kept, >= 5; None keeps all.
+
+    Returns
+    -------
+    ndarray of int, shape (m,)
+        Indices into ``t`` and ``values``, m <= ``max_samples``.
+    """
     from .line_extremes import column_extremes
 
-    if max_samples is None or len(t) <= max_samples:
+    if max_samples is None:
         return np.arange(len(t))
-    return column_extremes(t, values, max(1, max_samples // 4))
+    order = None if np.all(t[1:] >= t[:-1]) else np.argsort(t, kind="stable")
+    if order is not None:
+        t, values = t[order], values[order]
+    keep = _turns(values)
+    if len(keep) > max_samples:
+        tk, yk = (t, values) if len(keep) == len(t) else (t[keep], values[keep])  # no copies when no run
+        finite = np.isfinite(yk)
+        if finite.all():
+            keep = keep[column_extremes(tk, yk, max_samples // 4)]
+        else:
+            columns = max_samples // 5
+            good, marks = np.flatnonzero(finite), np.flatnonzero(~finite)
+            kept = np.zeros(len(keep), dtype=bool)
+            if len(good):
+                kept[good[column_extremes(tk[good], yk[good], columns)]] = True
+            lo, hi = (tk[good[0]], tk[good[-1]]) if len(good) else (tk[0], tk[-1])
+            col = (np.zeros(len(marks), dtype=np.intp) if not hi > lo else
+                   np.clip(((tk[marks] - lo) / (hi - lo) * columns).astype(np.intp), 0, columns - 1))
+            kept[marks[np.diff(col, prepend=-1) != 0]] = True  # the first non-finite sample of each span
+            keep = keep[kept]
+        keep = keep[_turns(values[keep])]
+    return keep if order is None else order[keep]
 
 
 def write_recording(
@@ -898,15 +955,20 @@ def write_recording(
     frame_dt : float, optional
         Time between animation frames [s]; default: spread over the record.
     max_samples : int, optional
-        Most samples per time series; a longer one keeps the first, last,
-        lowest and highest sample of each of ``max_samples // 4`` equal spans
-        of time (:func:`~febeam.viz.line_extremes.column_extremes`), so that
-        every peak is in the file.  Default: all.
+        Most samples per time series, >= 5.  Samples inside a run of equal
+        values are left out (the line drawn is the same); a series still
+        longer keeps the first, last, lowest and highest sample of each of
+        ``max_samples // 4`` equal spans of time
+        (:func:`~febeam.viz.line_extremes.column_extremes`), so that every
+        peak is in the file (see :func:`_decimate`).  Default: all.
 
     Returns
     -------
     RecordingInfo
     """
+    if max_samples is not None and (isinstance(max_samples, bool) or not isinstance(max_samples, (int, np.integer))
+                                    or max_samples < 5):
+        raise AnalysisError(f"max_samples must be a whole number >= 5 or None (all samples), got {max_samples!r}")
     if len({tr.key for tr in traces}) != len(traces):
         raise AnalysisError("traces must have distinct decay exponents")
     if any(tr.animated for tr in traces) and system is None:
