@@ -191,6 +191,17 @@ def test_verify_accepts_a_complete_recording_and_refuses_a_truncated_one(tmp_pat
         rrd_read.verify(tmp_path / "cut.rrd")
 
 
+def test_the_footer_alone_refuses_a_recording_cut_anywhere(tmp_path):
+    # what verify(decode=False), used on bytes drained from memory, relies on: any truncation loses the footer
+    assert main(["simulate", SDOF, "--rerun", str(tmp_path / "s.rrd")]) == 0
+    data = (tmp_path / "s.rrd").read_bytes()
+    rrd_read.verify(tmp_path / "s.rrd", decode=False)
+    for cut in (1, 7, 16, 200, len(data) // 3, len(data) - 40):
+        (tmp_path / "cut.rrd").write_bytes(data[: len(data) - cut])
+        with pytest.raises(RecordError, match="incomplete or damaged"):
+            rrd_read.verify(tmp_path / "cut.rrd", decode=False)
+
+
 @pytest.mark.parametrize("call", [
     lambda: fb.time_grid(1e12, 1e-3),
     lambda: main(["sweep", SDOF, "--omega-i", "0:10:1e-5"]),

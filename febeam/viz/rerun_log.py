@@ -377,7 +377,10 @@ def open_recording(path: str | os.PathLike, *, blueprint=None, recording_id: str
             rec.disconnect()
         from .rrd_read import verify
 
-        verify(tmp, path)  # a file sink only logs its write errors: publish a complete recording or none
+        # publish a complete recording or none.  A file sink only logs its write errors, so what it wrote is
+        # decoded whole; bytes drained from memory were written by one call that raises on a short write, so
+        # their footer and manifest suffice (decoding them again took 0.02 s of the acrylic run's 6 MB).
+        verify(tmp, path, decode=status["spawned"])
 
 
 # ------------------------------------------------------------- logging

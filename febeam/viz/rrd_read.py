@@ -232,11 +232,12 @@ def bar_chart(path: str | os.PathLike, entity: str) -> tuple[np.ndarray, np.ndar
     return np.asarray(absc["buffer"], dtype=float), np.asarray(vals["buffer"], dtype=float)
 
 
-def verify(path: str | os.PathLike, name: str | os.PathLike | None = None) -> None:
+def verify(path: str | os.PathLike, name: str | os.PathLike | None = None, *, decode: bool = True) -> None:
     """Check that the .rrd file at ``path`` is complete and every chunk in it decodes; raise otherwise.
 
     Reads the file back with ``RrdReader``: its footer and manifest must be
-    there (a truncated file has none) and the whole stream must decode.  A
+    there (a truncated file has none) and, with ``decode``, the whole stream
+    must decode.  A
     file sink only logs a write error (a full disk), so a recording is checked
     this way before it is published under its final name.  (``rerun rrd
     verify`` checks the same and more, but takes seconds of CPU for a few MB;
@@ -248,6 +249,10 @@ def verify(path: str | os.PathLike, name: str | os.PathLike | None = None) -> No
         The .rrd file.
     name : str or path-like, optional
         The name the caller shows for it in the error (default ``path``).
+    decode : bool
+        Also decode every chunk (tens of milliseconds for a few MB); without
+        it only the footer and manifest are read (a few milliseconds), which
+        is enough for bytes written by one call that raises on a short write.
 
     Raises
     ------
@@ -264,7 +269,8 @@ def verify(path: str | os.PathLike, name: str | os.PathLike | None = None) -> No
             warnings.simplefilter("ignore")  # the reader's own warning about a missing footer: we raise instead
             reader = _reader(path)
             reader.store()  # needs the footer and manifest
-            reader.stream().collect()  # decodes every chunk
+            if decode:
+                reader.stream().collect()  # decodes every chunk
     except Exception as exc:  # any failure to read it back means the file is not a complete recording
         why = " ".join(str(exc).split()).replace(str(path), shown)
         raise RecordError(f"{shown}: the Rerun recording is incomplete or damaged (a full disk?), not written: "
