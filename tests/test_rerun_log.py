@@ -287,6 +287,19 @@ def test_a_series_longer_than_max_samples_keeps_every_peak(tmp_path):
     np.testing.assert_allclose(top, np.exp(-0.3 * (np.arange(1250) + 0.5) * t[-1] / 1250), rtol=2e-3)
 
 
+@pytest.mark.parametrize("shape", [(1, 2), (3, 41), (3000, 5)])
+def test_strips_are_the_arrays_rerun_builds(shape):
+    # the animated deflection's strips built in one piece are the rows rr.LineStrips2D.columns builds from numpy
+    from febeam.viz.rerun_log import _strips_data
+
+    strips = np.random.default_rng(shape[0]).normal(size=(*shape, 2))
+    ours = rr.LineStrips2D.columns(strips=_strips_data(strips))
+    theirs = rr.LineStrips2D.columns(strips=strips)
+    assert len(ours) == len(theirs) == 1
+    (a,), (b,) = [c.as_arrow_array() for c in ours], [c.as_arrow_array() for c in theirs]
+    assert a.type == b.type and a.equals(b) and len(a) == shape[0]  # one row per frame
+
+
 @pytest.mark.parametrize("n", [1, 2, 7, 400])
 def test_bar_values_are_the_arrays_rerun_builds(n):
     # the bar charts' TensorData built without pyarrow casts is the array rr.BarChart builds from numpy itself

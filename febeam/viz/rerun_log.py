@@ -606,7 +606,7 @@ def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale
         strips = _strip2d(xq, lane, scale * w)
         rec.send_columns(ent, indexes=[_time_column(trace.t[part]),
                                        rr.TimeColumn("frame", sequence=np.arange(a, a + len(part)))],
-                         columns=rr.LineStrips2D.columns(strips=strips), strict=True)
+                         columns=rr.LineStrips2D.columns(strips=_strips_data(strips)), strict=True)
     paths.append(ent)
     return paths, len(keep)
 
@@ -674,6 +674,22 @@ def log_frf(rec, curve: FrfCurve, *, index: int = 0) -> list[str]:
                 static=True, strict=True)
         paths.append(ent)
     return paths
+
+
+def _strips_data(strips: np.ndarray):
+    """``strips`` (F frames x P points x 2) as the Arrow array of F ``rerun.components.LineStrip2D``, one per row.
+
+    The array rerun builds from the same numpy array (tests/test_rerun_log.py compares them), in three
+    vectorised calls instead of one Python step per frame (~1 ms per 3000 frames).
+    """
+    import pyarrow as pa
+    from rerun.components import LineStrip2DBatch
+
+    kind = LineStrip2DBatch._ARROW_DATATYPE
+    frames, points, _ = strips.shape
+    flat = pa.array(np.ascontiguousarray(strips, dtype=np.float32).ravel())
+    return pa.ListArray.from_arrays(pa.array(np.arange(frames + 1, dtype=np.int32) * points),
+                                    pa.FixedSizeListArray.from_arrays(flat, type=kind.value_type), type=kind)
 
 
 def _tensor_data(values: np.ndarray):
