@@ -36,7 +36,11 @@ point ``(x, lane - scale * w)``: upward deflection is drawn upward.
 Every time series is drawn with the viewer's min/max aggregation: where more
 samples fall on a pixel than it can show, the pixel spans their minimum and
 maximum, so a series keeps its true envelope at any zoom (the viewer's
-default, the average, shrinks an oscillation to nearly nothing).
+default, the average, shrinks an oscillation to nearly nothing).  With
+``max_samples`` (:func:`write_recording`), a run of equal values (a load at
+rest after its burst) is stored by its two ends, which draw the same line,
+and a series still longer keeps the extremes of each span of time
+(:func:`_decimate`).
 
 The default blueprint (:func:`default_blueprint`) opens the time series on
 :func:`event_window` (the burst and its decay; z(t), whose steady amplitude
