@@ -36,7 +36,11 @@ point ``(x, lane - scale * w)``: upward deflection is drawn upward.
 Every time series is drawn with the viewer's min/max aggregation: where more
 samples fall on a pixel than it can show, the pixel spans their minimum and
 maximum, so a series keeps its true envelope at any zoom (the viewer's
-default, the average, shrinks an oscillation to nearly nothing).
+default, the average, shrinks an oscillation to nearly nothing).  With
+``max_samples`` (:func:`write_recording`), a run of equal values (a load at
+rest after its burst) is stored by its two ends, which draw the same line,
+and a series still longer keeps the extremes of each span of time
+(:func:`_decimate`).
 
 The default blueprint (:func:`default_blueprint`) opens the time series on
 :func:`event_window` (the burst and its decay; z(t), whose steady amplitude
@@ -142,6 +146,9 @@ class Trace:
         t = np.asarray(self.t, dtype=float)
         if t.ndim != 1 or len(t) < 2:
             raise AnalysisError(f"t must be a 1-D array of at least 2 times, got shape {t.shape}")
+        if not np.all(np.isfinite(t)):
+            raise AnalysisError(f"t must hold finite times [s], got {t[~np.isfinite(t)][0]!r} at index "
+                                f"{int(np.flatnonzero(~np.isfinite(t))[0])}")
         object.__setattr__(self, "t", t)
         for name in ("x", "F", "z", "f"):
             v = getattr(self, name)
@@ -374,7 +381,10 @@ def open_recording(path: str | os.PathLike, *, blueprint=None, recording_id: str
             rec.disconnect()
         from .rrd_read import verify
 
-        verify(tmp, path)  # a file sink only logs its write errors: publish a complete recording or none
+        # publish a complete recording or none.  A file sink only logs its write errors, so what it wrote is
+        # decoded whole; bytes drained from memory were written by one call that raises on a short write, so
+        # their footer and manifest suffice (decoding them again took 0.02 s of the acrylic run's 6 MB).
+        verify(tmp, path, decode=status["spawned"])
 
 
 # ------------------------------------------------------------- logging
@@ -600,7 +610,7 @@ def log_deflection(rec, system: LinearSystem, trace: Trace, *, index: int, scale
         strips = _strip2d(xq, lane, scale * w)
         rec.send_columns(ent, indexes=[_time_column(trace.t[part]),
                                        rr.TimeColumn("frame", sequence=np.arange(a, a + len(part)))],
-                         columns=rr.LineStrips2D.columns(strips=strips), strict=True)
+                         columns=rr.LineStrips2D.columns(strips=_strips_data(strips)), strict=True)
     paths.append(ent)
     return paths, len(keep)
 
@@ -668,6 +678,22 @@ def log_frf(rec, curve: FrfCurve, *, index: int = 0) -> list[str]:
                 static=True, strict=True)
         paths.append(ent)
     return paths
+
+
+def _strips_data(strips: np.ndarray):
+    """``strips`` (F frames x P points x 2) as the Arrow array of F ``rerun.components.LineStrip2D``, one per row.
+
+    The array rerun builds from the same numpy array (tests/test_rerun_log.py compares them), in three
+    vectorised calls instead of one Python step per frame (~1 ms per 3000 frames).
+    """
+    import pyarrow as pa
+    from rerun.components import LineStrip2DBatch
+
+    kind = LineStrip2DBatch._ARROW_DATATYPE
+    frames, points, _ = strips.shape
+    flat = pa.array(np.ascontiguousarray(strips, dtype=np.float32).ravel())
+    return pa.ListArray.from_arrays(pa.array(np.arange(frames + 1, dtype=np.int32) * points),
+                                    pa.FixedSizeListArray.from_arrays(flat, type=kind.value_type), type=kind)
 
 
 def _tensor_data(values: np.ndarray):
@@ -845,14 +871,68 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
 
 
 # ------------------------------------------------------------ whole files
+def _turns(y: np.ndarray) -> np.ndarray:
+    """Indices of the samples of ``y`` that are not inside a run of equal values: the line through them is
+    the line through all (nan != nan, so a gap is never dropped)."""
+    turns = np.ones(len(y), dtype=bool)
+    turns[1:-1] = (y[1:-1] != y[:-2]) | (y[1:-1] != y[2:])
+    return np.flatnonzero(turns)
+
+
 def _decimate(t: np.ndarray, values: np.ndarray, max_samples: int | None) -> np.ndarray:
-    """Indices of at most ``max_samples`` samples of a series that keep its every extreme: the first, last,
-    lowest and highest of each of ``max_samples // 4`` spans of time (a stride would miss the peaks)."""
+    """Indices, in time order, of at most ``max_samples`` samples of a series that draw the same line.
+
+    First a sample whose two neighbours hold the same value as itself is
+    dropped: the line through the rest is the same (a record that rests at
+    zero after a burst needs two samples for the rest).  If more than
+    ``max_samples`` remain, every extreme is kept: the time axis is cut into
+    ``max_samples // 4`` equal spans, each keeping its first, last, lowest and
+    highest sample (:func:`~febeam.viz.line_extremes.column_extremes`; a
+    stride would miss the peaks), and the runs that this leaves are dropped
+    again.  When some values are not finite, the spans are
+    ``max_samples // 5``, laid over the finite samples, and each also keeps
+    its first non-finite sample, so that the gap it makes in the line stays.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Times [s], finite (in any order; the series is taken in time order).
+    values : ndarray, shape (n,)
+        The series (any unit).
+    max_samples : int or None
+        Most samples kept, >= 5; None keeps all.
+
+    Returns
+    -------
+    ndarray of int, shape (m,)
+        Indices into ``t`` and ``values``, m <= ``max_samples``.
+    """
     from .line_extremes import column_extremes
 
-    if max_samples is None or len(t) <= max_samples:
+    if max_samples is None:
         return np.arange(len(t))
-    return column_extremes(t, values, max(1, max_samples // 4))
+    order = None if np.all(t[1:] >= t[:-1]) else np.argsort(t, kind="stable")
+    if order is not None:
+        t, values = t[order], values[order]
+    keep = _turns(values)
+    if len(keep) > max_samples:
+        tk, yk = (t, values) if len(keep) == len(t) else (t[keep], values[keep])  # no copies when no run
+        finite = np.isfinite(yk)
+        if finite.all():
+            keep = keep[column_extremes(tk, yk, max_samples // 4)]
+        else:
+            columns = max_samples // 5
+            good, marks = np.flatnonzero(finite), np.flatnonzero(~finite)
+            kept = np.zeros(len(keep), dtype=bool)
+            if len(good):
+                kept[good[column_extremes(tk[good], yk[good], columns)]] = True
+            lo, hi = (tk[good[0]], tk[good[-1]]) if len(good) else (tk[0], tk[-1])
+            col = (np.zeros(len(marks), dtype=np.intp) if not hi > lo else
+                   np.clip(((tk[marks] - lo) / (hi - lo) * columns).astype(np.intp), 0, columns - 1))
+            kept[marks[np.diff(col, prepend=-1) != 0]] = True  # the first non-finite sample of each span
+            keep = keep[kept]
+        keep = keep[_turns(values[keep])]
+    return keep if order is None else order[keep]
 
 
 def write_recording(
@@ -898,15 +978,20 @@ def write_recording(
     frame_dt : float, optional
         Time between animation frames [s]; default: spread over the record.
     max_samples : int, optional
-        Most samples per time series; a longer one keeps the first, last,
-        lowest and highest sample of each of ``max_samples // 4`` equal spans
-        of time (:func:`~febeam.viz.line_extremes.column_extremes`), so that
-        every peak is in the file.  Default: all.
+        Most samples per time series, >= 5.  Samples inside a run of equal
+        values are left out (the line drawn is the same); a series still
+        longer keeps the first, last, lowest and highest sample of each of
+        ``max_samples // 4`` equal spans of time
+        (:func:`~febeam.viz.line_extremes.column_extremes`), so that every
+        peak is in the file (see :func:`_decimate`).  Default: all.
 
     Returns
     -------
     RecordingInfo
     """
+    if max_samples is not None and (isinstance(max_samples, bool) or not isinstance(max_samples, (int, np.integer))
+                                    or max_samples < 5):
+        raise AnalysisError(f"max_samples must be a whole number >= 5 or None (all samples), got {max_samples!r}")
     if len({tr.key for tr in traces}) != len(traces):
         raise AnalysisError("traces must have distinct decay exponents")
     if any(tr.animated for tr in traces) and system is None:
