@@ -128,3 +128,19 @@ def test_run_frames_do_not_load_scipy_signal():
             f"run = run_experiment(load_model({str(MODELS / 'acrylic.toml')!r}), progress=False)\n"
             "assert all(s.w_frames.shape == (3000, 41) for s in run.simulations)")
     assert "scipy.signal" not in _loaded_after(code, ("scipy.signal",))
+
+
+def test_sweep_q_eff_and_its_record_bound_load_no_optimizer():
+    # the closed-form sweep of a run's Q_eff figure reads record-limited curves near omega_i*, whose warning
+    # compares them with the sweep's bound (a root of the record window) and its excess (a minimum over the
+    # growth rate): both come from febeam's own bracketing search, not from scipy.optimize (~0.2 s to import)
+    code = ("import warnings\nimport numpy as np\nfrom febeam import sdof\n"
+            "from febeam.frequency.qeff import RecordLimitWarning\nfrom febeam.frequency.sweep import sweep\n"
+            "system = sdof(1.0, 100.0**2, 2 * 0.01 * 100.0)\n"
+            "with warnings.catch_warnings(record=True) as seen:\n"
+            "    warnings.simplefilter('always')\n"
+            "    res = sweep(system, [0.0, 1.0], np.linspace(90.0, 110.0, 61), duration=20.0, dt=1e-3,\n"
+            "                force='x1', output='x1', windows=None, progress=False)\n"
+            "assert any(issubclass(w.category, RecordLimitWarning) for w in seen), [str(w.message) for w in seen]\n"
+            "assert np.all(np.isfinite(res.q_eff)), res.q_eff")
+    assert _loaded_after(code, ("scipy.optimize",)) == []

@@ -23,6 +23,7 @@ import numpy as np
 
 from .. import _checks
 from ..errors import AnalysisError
+from ..numerics.bracketing import EPS, bracketed_minimum, bracketed_root
 from ..numerics.phi import phi2
 
 _SQRT2 = np.sqrt(2.0)
@@ -211,7 +212,9 @@ def lobe_half_width(window, s: float = 0.0) -> float:
     Returns
     -------
     float
-        The u > 0 with ``window(u, s) = window(0, s) / sqrt(2)``.
+        The u > 0 with ``window(u, s) = window(0, s) / sqrt(2)``, to within
+        ``2 (1e-14 + 4 eps u)`` (:func:`febeam.numerics.bracketing.bracketed_root`
+        on ``[1e-9, hi]``, hi doubled from ``max(4, 2|s| + 4)`` until the lobe is below the level there).
     """
     s = _checks.finite("s", s, AnalysisError)
     if abs(s) > 600:
@@ -220,9 +223,7 @@ def lobe_half_width(window, s: float = 0.0) -> float:
     hi = max(4.0, 2.0 * abs(s) + 4.0)
     while window(hi, s) > level:
         hi *= 2.0
-    import scipy.optimize  # here, not at import: it takes most of a second and the run's Q_eff needs none of it
-
-    return float(scipy.optimize.brentq(lambda u: window(u, s) - level, 1e-9, hi, xtol=1e-13, rtol=1e-13))
+    return bracketed_root(lambda u: float(window(u, s)) - level, 1e-9, hi, xtol=1e-14, rtol=4 * EPS)
 
 
 @functools.lru_cache(maxsize=512)
@@ -312,8 +313,8 @@ def record_limit_divisor(kind: str = "burst") -> float:
     Returns
     -------
     float
-        ``4 x_h = 5.5663`` for ``"burst"`` (``sin x_h / x_h = 1/sqrt 2``);
-        ``2 u_h(0) = 6.9534`` for ``"sweep"`` (:func:`record_half_width`).
+        ``4 x_h = 5.5662`` for ``"burst"`` (``sin x_h / x_h = 1/sqrt 2``);
+        ``2 u_h(0) = 6.9533`` for ``"sweep"`` (:func:`record_half_width`).
     """
     _checks.one_of("kind", kind, RECORD_KINDS, AnalysisError)
     return 4.0 * _sinc_half_power() if kind == "burst" else 2.0 * record_half_width(0.0)
@@ -338,11 +339,9 @@ def record_limit_excess(kind: str = "burst") -> float:
     _checks.one_of("kind", kind, RECORD_KINDS, AnalysisError)
     if kind == "burst":
         return 1.0
-    import scipy.optimize
-
-    best = scipy.optimize.minimize_scalar(record_half_width, bounds=(0.0, 6.0), method="bounded",
-                                          options={"xatol": 1e-8})
-    return record_half_width(0.0) / float(best.fun)
+    # u_h(s) is unimodal on [0, 6] (minimum at s = 2.147); an error of 1e-8 in s is ~1e-16 in u_h
+    _, narrowest = bracketed_minimum(record_half_width, 0.0, 6.0, xtol=1e-8)
+    return record_half_width(0.0) / narrowest
 
 
 def record_limit(omega_d, duration, kind: str = "burst"):
@@ -365,7 +364,7 @@ def record_limit(omega_d, duration, kind: str = "burst"):
     Returns
     -------
     ndarray
-        ``omega_d T / 5.5663`` (burst) or ``omega_d T / 6.9534`` (sweep).
+        ``omega_d T / 5.5662`` (burst) or ``omega_d T / 6.9533`` (sweep).
 
     Notes
     -----
@@ -380,8 +379,8 @@ def record_limit(omega_d, duration, kind: str = "burst"):
               = \\frac{A T}{2}\\left|\\frac{\\sin x}{x}\\right|, \\qquad x = \\frac{(\\omega - \\omega_d) T}{2},
 
     which falls to :math:`1/\\sqrt2` of its peak at :math:`x_h = 1.39156`:
-    the full half-power width is :math:`4 x_h / T = 5.5663/T` and
-    :math:`Q_{max} = \\omega_d T / 5.5663`.  A z that decays or grows as
+    the full half-power width is :math:`4 x_h / T = 5.5662/T` and
+    :math:`Q_{max} = \\omega_d T / 5.5662`.  A z that decays or grows as
     :math:`e^{\\pm\\sigma t}` has the same peak shape either way (time
     reversal), and a wider one, so for a burst this is the largest Q_eff the
     record can show; the forced part during the burst shortens the free
@@ -391,7 +390,7 @@ def record_limit(omega_d, duration, kind: str = "burst"):
     Fourier coefficient at :math:`\\omega_0` of :func:`record_window`,
     :math:`\\propto T|\\varphi(iu)|`, :math:`u = (\\omega_d - \\omega_0)T`, with
     half-power half-width :math:`u_h(0) = 3.4767` in :math:`\\omega_0`: full
-    width :math:`6.9534/T`, :math:`Q = \\omega_d T / 6.9534`
+    width :math:`6.9533/T`, :math:`Q = \\omega_d T / 6.9533`
     (:func:`qeff_finite` at sigma = 0).  Unlike the burst's, this curve is
     not symmetric in the net growth rate: a slightly growing z is narrower,
     down to :math:`u_h = 3.177` at :math:`\\sigma T = 2.147` (the optimum
