@@ -1,5 +1,7 @@
 """Closed-form sweeps against ODE time stepping, the exact half-power Q and the finite-record theory."""
 
+import math
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
@@ -178,3 +180,25 @@ def test_geometric_grid_is_the_sum_of_the_samples():
     assert np.max(np.abs(got - old) / np.maximum(np.abs(old), 1.0)) < 1e-12
     close = np.abs(np.exp((a[None, :] - 1j * nu[:, None]) * dt) - 1) < 0.5
     assert close.any() and (~close).any()  # both branches are exercised
+
+
+@pytest.mark.parametrize("a, delta", [
+    (0.0 + 0.0j, 0.0 + 0.0j),  # a drive on an undamped pole: sum m = n (n - 1) / 2
+    (1e-9j, 3e-12 - 2e-12j),  # on the pole to round-off
+    (-0.11j - 1e-6, 4e-9 + 3e-9j),  # the mirror term of a drive on the pole (the conjugate pole)
+    (2e-5 + 0.3j, -7e-9j),  # a growing z, |n delta| = 7e-4
+    (-3e-5 + 1.0j, 6e-9 + 6e-9j),  # near the limit |n delta| = 1e-3: five moments
+])
+def test_divided_geometric_is_the_divided_difference_summed_over_the_samples(a, delta):
+    # reference: sum_{m<n} (e^{(a + delta) m} - e^{a m}) / delta summed term by term in extended precision,
+    # with e^{delta m} - 1 by its Taylor series (|delta m| < 1e-3: the 8 terms are exact to ~1e-27)
+    n = 100_000
+    m = np.arange(n, dtype=np.longdouble)
+    x = np.clongdouble(delta) * m
+    phi = sum(x**j / np.longdouble(math.factorial(j + 1)) for j in range(8))
+    ref = complex(np.sum(np.exp(np.clongdouble(a) * m) * m * phi))
+    scale = float(np.sum(m * np.abs(np.exp(np.clongdouble(a) * m))))  # the sum's own round-off scale
+    got = S._divided_geometric(a, delta, n)
+    assert abs(got - ref) <= 1e-14 * scale + 1e-15 * abs(ref)
+    if a == 0 and delta == 0:
+        assert got == n * (n - 1) / 2

@@ -46,7 +46,8 @@ from ..modal.state_space import complex_modes
 from ..model.location import Location, locate
 from ..model.system import LinearSystem
 
-_DEGENERATE = 1e-3  # |sigma - lambda| T below which the divided difference is summed directly
+_DEGENERATE = 1e-3  # |sigma - lambda| T below which the divided difference is summed over the samples
+_EPS = float(np.finfo(float).eps)
 _DENSE_LIMIT = 400  # DOFs
 #: Time of a sweep: a fixed cost per omega_i curve (its Q_eff reading) [s] plus one per (omega_i, omega0,
 #: eigenvalue) term [s] (measured: 25 x 61 drives of the 80-DOF acrylic beam, 160 eigenvalues and the refined
@@ -273,6 +274,51 @@ def _geometric(q: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
+def _divided_geometric(a: complex, delta: complex, n: int) -> complex:
+    """``(G(a + delta) - G(a)) / delta`` with ``G(q) = sum_{m<n} e^{q m}``, for ``|n delta| < _DEGENERATE``.
+
+    Parameters
+    ----------
+    a : complex
+        ``(s_k + omega_i - i nu) dt``, a pole's exponent per sample [-].
+    delta : complex
+        ``(sigma - s_k) dt``, the drive's offset from the pole per sample [-], ``n |delta| < 1e-3``.
+    n : int
+        Samples in the record.
+
+    Returns
+    -------
+    complex
+        :math:`\\sum_{m<n} m\\,e^{a m}\\,\\varphi_1(m\\delta)` [-] (``drive_response`` multiplies it by dt).
+
+    Notes
+    -----
+    With :math:`\\varphi_1(x) = \\sum_{j \\ge 0} x^j/(j+1)!` the sum is the series of moments
+
+    .. math:: \\sum_{j \\ge 0} \\frac{\\delta^j}{(j+1)!} S_{j+1}, \\qquad S_p = \\sum_{m<n} m^p e^{a m},
+
+    each moment one pass over the samples of :math:`e^{a m}`, formed as the products
+    :math:`e^{a b i} e^{a j}` (m = b i + j, b ~ sqrt n: 2 sqrt n exponentials, each product within
+    2 eps).  Term j is at most
+    :math:`(n|\\delta|)^j/(j+1)!` times :math:`\\sum_m m |e^{am}|`, the scale of the sum's own round-off,
+    so the series stops at the first term below eps / 16 of that: 2 terms for a drive on the pole to
+    round-off, 5 at :math:`n|\\delta| = 10^{-3}`.
+    """
+    m = np.arange(n, dtype=float)
+    block = math.isqrt(n - 1) + 1  # e^{a m} = e^{a block i} e^{a j}, m = block i + j: 2 sqrt(n) exponentials
+    w = (np.exp((a * block) * np.arange(block))[:, None] * np.exp(a * np.arange(block))[None, :]).ravel()[:n]
+    reach = abs(delta) * n  # < _DEGENERATE
+    total = 0j
+    coef = 1.0 + 0j  # delta^(j - 1) / j!
+    for j in range(1, 40):
+        w *= m  # m^j e^{a m}: the terms of S_j
+        total += coef * w.sum()
+        if reach**j / math.factorial(j + 1) < _EPS / 16:
+            return complex(total)
+        coef *= delta / (j + 1)
+    raise AssertionError(f"the moment series did not converge at n |delta| = {reach:g}")  # pragma: no cover
+
+
 #: |e^q - 1| below which :func:`_geometric_grid` evaluates G(q) by :func:`_geometric` (expm1: no cancellation)
 _CLOSE = 0.5
 
@@ -350,7 +396,7 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
               \\frac{G(\\sigma_\\pm + \\omega_i - i\\nu) - G(s_k + \\omega_i - i\\nu)}{\\sigma_\\pm - s_k}.
 
     When :math:`|\\sigma_\\pm - s_k|\\,T < 10^{-3}` (drive at a pole) the
-    divided difference is summed directly over the samples.
+    divided difference is summed over the samples (:func:`_divided_geometric`).
     """
     omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
     duration, dt, n = _record(duration, dt)
@@ -369,7 +415,6 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
     lam = model.lam[None, :]
     Gk = _geometric_grid(model.lam + omega_i, nu, dt, n)  # (n_freq, n_modes)
     total = np.zeros(w0.size, dtype=complex)
-    t = None
     for sign in (1.0, -1.0):
         sig = (-omega_i + sign * 1j * w0)[:, None]
         Gs = _geometric((sign * 1j * w0 - 1j * nu)[:, None] * dt, n)
@@ -377,11 +422,8 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
         degenerate = np.abs(d) * duration < _DEGENERATE
         with np.errstate(divide="ignore", invalid="ignore"):
             dd = (Gs - Gk) / d
-        if np.any(degenerate):
-            if t is None:
-                t = dt * np.arange(n)
-            for i, k in zip(*np.nonzero(degenerate)):
-                dd[i, k] = np.sum(np.exp((model.lam[k] + omega_i - 1j * nu[i]) * t) * t * phi1(d[i, k] * t))
+        for i, k in zip(*np.nonzero(degenerate)):
+            dd[i, k] = dt * _divided_geometric((model.lam[k] + omega_i - 1j * nu[i]) * dt, d[i, k] * dt, n)
         total += sign * (dd @ model.residue + model.static * Gs[:, 0]) / 2j  # static part: D sin(omega0 t_n)
     return 2.0 * total / n
 
