@@ -180,6 +180,9 @@ def test_geometric_grid_is_the_sum_of_the_samples():
     assert np.max(np.abs(got - old) / np.maximum(np.abs(old), 1.0)) < 1e-12
     close = np.abs(np.exp((a[None, :] - 1j * nu[:, None]) * dt) - 1) < 0.5
     assert close.any() and (~close).any()  # both branches are exercised
+    # every entry near a pole, whichever pole (the grid screens the poles by |e^{a dt}| first), is expm1's
+    assert np.array_equal(got[close], old[close])
+    assert close[:, 4].sum() == 0 and close[:, [0, 2, 5]].any(axis=0).all()
 
 
 @pytest.mark.parametrize("a, delta", [

@@ -334,14 +334,18 @@ def _geometric_grid(a: np.ndarray, nu: np.ndarray, dt: float, n: int) -> np.ndar
     that the divided differences near a pole keep expm1's accuracy.
     """
     with np.errstate(under="ignore", over="ignore", invalid="ignore"):
-        e = np.exp(a * dt)[None, :] * np.exp(-1j * dt * nu)[:, None]
+        step = np.exp(a * dt)
+        e = step[None, :] * np.exp(-1j * dt * nu)[:, None]
         big = np.exp(a * (n * dt))[None, :] * np.exp(-1j * (n * dt) * nu)[:, None]
         big -= 1.0
         e -= 1.0
         out = big
         out /= e
-    j, k = np.nonzero(np.abs(e) < _CLOSE)
+        # |e^q - 1| >= ||e^{a dt}| - 1|: only the poles with |e^{a dt}| within 1 -+ 0.6 can have entries near them
+        cols = np.flatnonzero(np.abs(np.abs(step) - 1.0) < _CLOSE + 0.1)
+    j, k = np.nonzero(np.abs(e[:, cols]) < _CLOSE)
     if j.size:
+        k = cols[k]  # cols ascending: the entries in the row-major order of the whole grid
         out[j, k] = _geometric((a[k] - 1j * nu[j]) * dt, n)
     return out
 
@@ -411,18 +415,30 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
             f"z = e^(omega_i t) x grows as e^({growth:.4g} t) and overflows within T = {duration:g} s; "
             f"use omega_i <= {(EXP_LIMIT / duration) - float(np.max(model.lam.real)):.4g} rad/s or a shorter record"
         )
-    nu = w0 if bin == "exact" else np.round(w0 * n * dt / (2 * math.pi)) * (2 * math.pi / (n * dt))
+    return _response(model, omega_i, w0, _read_at(w0, n, dt, bin), duration, dt, n)
+
+
+def _read_at(w0: np.ndarray, n: int, dt: float, bin: str) -> np.ndarray:
+    """The frequencies [rad/s] at which the DTFT of each drive's record is read: omega0, or its nearest FFT bin."""
+    return w0 if bin == "exact" else np.round(w0 * n * dt / (2 * math.pi)) * (2 * math.pi / (n * dt))
+
+
+def _response(model: ExponentialModel, omega_i: float, w0: np.ndarray, nu: np.ndarray, duration: float, dt: float,
+              n: int) -> np.ndarray:
+    """:func:`drive_response` for arguments it has checked (``nu`` from :func:`_read_at`, ``n = duration / dt``)."""
     lam = model.lam[None, :]
     Gk = _geometric_grid(model.lam + omega_i, nu, dt, n)  # (n_freq, n_modes)
     total = np.zeros(w0.size, dtype=complex)
+    # |sigma - s_k| >= |Re(sigma - s_k)| = |omega_i + Re s_k|: only these poles can have a drive on them
+    near = np.flatnonzero(np.abs(-omega_i - model.lam.real) * duration < 2 * _DEGENERATE)
     for sign in (1.0, -1.0):
         sig = (-omega_i + sign * 1j * w0)[:, None]
         Gs = _geometric((sign * 1j * w0 - 1j * nu)[:, None] * dt, n)
         d = sig - lam
-        degenerate = np.abs(d) * duration < _DEGENERATE
         with np.errstate(divide="ignore", invalid="ignore"):
             dd = (Gs - Gk) / d
-        for i, k in zip(*np.nonzero(degenerate)):
+        rows, cols = np.nonzero(np.abs(d[:, near]) * duration < _DEGENERATE)
+        for i, k in zip(rows, near[cols]):
             dd[i, k] = dt * _divided_geometric((model.lam[k] + omega_i - 1j * nu[i]) * dt, d[i, k] * dt, n)
         total += sign * (dd @ model.residue + model.static * Gs[:, 0]) / 2j  # static part: D sin(omega0 t_n)
     return 2.0 * total / n
@@ -639,8 +655,8 @@ def _windows(model: ExponentialModel, w0: np.ndarray, windows):
     return tuple(out), tuple(modes_), np.array(pls, dtype=complex)
 
 
-def _window_qeff(model, wi, w0, resp, window, *, duration, dt, method, refine, n_refine, bin):
-    """Q_eff of one window's curve (``resp`` on ``w0``; ``model`` re-evaluates it on the fine grid)."""
+def _window_qeff(model, wi, w0, resp, window, *, duration, dt, n, method, refine, n_refine, bin):
+    """Q_eff of one window's curve (``resp`` on ``w0``; ``model`` re-evaluates it on the fine grid; n = T / dt)."""
     lo, hi = window
     keep = (w0 >= lo) & (w0 <= hi)
     w, a = w0[keep], np.abs(resp[keep])
@@ -658,7 +674,8 @@ def _window_qeff(model, wi, w0, resp, window, *, duration, dt, method, refine, n
     # two coarse steps beyond the bracketing samples keep the fine grid's own edges inside the data
     step = coarse.grid_step
     fine = np.linspace(max(wl - 2 * step, w[0]), min(wh + 2 * step, w[-1]), n_refine)
-    af = np.abs(drive_response(model, wi, fine, duration=duration, dt=dt, bin=bin))
+    # inside the window of the omega0 grid whose curve drive_response has just checked at this omega_i
+    af = np.abs(_response(model, wi, fine, _read_at(fine, n, dt, bin), duration, dt, n))
     return estimate(fine, af, method, **kw)
 
 
@@ -753,7 +770,7 @@ def sweep(system: LinearSystem, omega_i, omega0, *, duration: float, dt: float, 
     w0 = _omega_grid("omega0", omega0, minimum=0.0)
     if w0.size < 3 or np.any(np.diff(w0) <= 0):
         raise AnalysisError("omega0 must be a strictly increasing grid of at least 3 frequencies [rad/s]")
-    duration, dt, _ = _record(duration, dt)
+    duration, dt, n = _record(duration, dt)
     model = exponential_model(system, force, output, omega_max=REDUCED_CUTOFF * float(w0.max()))
     budget.require_memory("omega_i x omega0", f"{wi_grid.size} x {w0.size}",
                           16 * (wi_grid.size * w0.size + 4 * w0.size * model.lam.size), "the complex responses")
@@ -772,7 +789,7 @@ def sweep(system: LinearSystem, omega_i, omega0, *, duration: float, dt: float, 
             used = alone[mode] if own else model
             curve = drive_response(used, float(wi), w0, duration=duration, dt=dt, bin=bin) if own else resp
             try:
-                row.append(_window_qeff(used, float(wi), w0, curve, win, duration=duration, dt=dt, method=method,
+                row.append(_window_qeff(used, float(wi), w0, curve, win, duration=duration, dt=dt, n=n, method=method,
                                         refine=refine, n_refine=n_refine, bin=bin))
             except AnalysisError as exc:
                 if on_error == "raise":
