@@ -152,3 +152,17 @@ def test_parametric_fit_is_resolved_on_a_damping_limited_curve():
         assert not Q.parametric(w, amplitude(w), record_length=0.1).resolved
     with pytest.raises(AnalysisError, match="max_residual"):
         Q.parametric(w, amplitude(w), max_residual=0.0)
+
+
+def test_grid_step_is_the_median_step_around_the_peak():
+    # the step reported with each Q_eff, against numpy's median of the same (at most 6) steps, odd and even counts
+    from febeam.frequency.qeff import _grid_step
+
+    rng = np.random.default_rng(7)
+    for n in (3, 4, 5, 8, 30):
+        w = 100.0 + np.cumsum(rng.uniform(0.01, 1.0, n))
+        for k in range(1, n - 1):
+            lo, hi = max(0, k - 3), min(n, k + 4)
+            assert _grid_step(w, k) == float(np.median(np.diff(w[lo:hi])))
+    assert _grid_step(np.array([0.0, 1.0, 3.0, 6.0]), 1) == 2.0  # steps 1, 2, 3
+    assert _grid_step(np.array([0.0, 1.0, 3.0, 6.0, 10.0]), 2) == 2.5  # steps 1, 2, 3, 4

@@ -225,8 +225,11 @@ def _parabolic_peak(w: np.ndarray, a: np.ndarray, k: int) -> tuple[float, float]
 
 
 def _grid_step(w: np.ndarray, k: int) -> float:
+    """Median of the (at most 6) grid steps around sample k [rad/s]: np.median's value, without its array machinery."""
     lo, hi = max(0, k - 3), min(w.size, k + 4)
-    return float(np.median(np.diff(w[lo:hi])))
+    steps = sorted(np.diff(w[lo:hi]).tolist())
+    mid = len(steps) // 2
+    return steps[mid] if len(steps) % 2 else (steps[mid - 1] + steps[mid]) / 2
 
 
 def _record_bound(q: float, omega_peak: float, record_length: float | None, record_kind: str,
