@@ -431,12 +431,15 @@ def _response(model: ExponentialModel, omega_i: float, w0: np.ndarray, nu: np.nd
     total = np.zeros(w0.size, dtype=complex)
     # |sigma - s_k| >= |Re(sigma - s_k)| = |omega_i + Re s_k|: only these poles can have a drive on them
     near = np.flatnonzero(np.abs(-omega_i - model.lam.real) * duration < 2 * _DEGENERATE)
+    d = np.empty_like(Gk)  # sigma - s_k and the divided differences, one buffer each for both signs
+    dd = np.empty_like(Gk)
     for sign in (1.0, -1.0):
         sig = (-omega_i + sign * 1j * w0)[:, None]
         Gs = _geometric((sign * 1j * w0 - 1j * nu)[:, None] * dt, n)
-        d = sig - lam
+        np.subtract(sig, lam, out=d)
+        np.subtract(Gs, Gk, out=dd)
         with np.errstate(divide="ignore", invalid="ignore"):
-            dd = (Gs - Gk) / d
+            dd /= d
         rows, cols = np.nonzero(np.abs(d[:, near]) * duration < _DEGENERATE)
         for i, k in zip(rows, near[cols]):
             dd[i, k] = dt * _divided_geometric((model.lam[k] + omega_i - 1j * nu[i]) * dt, d[i, k] * dt, n)
