@@ -133,7 +133,7 @@ def test_run_frames_do_not_load_scipy_signal():
 def test_sweep_q_eff_and_its_record_bound_load_no_optimizer():
     # the closed-form sweep of a run's Q_eff figure reads record-limited curves near omega_i*, whose warning
     # compares them with the sweep's bound (a root of the record window) and its excess (a minimum over the
-    # growth rate): both come from febeam's own bracketing search, not from scipy.optimize (~0.2 s to import)
+    # growth rate): both come from febeam's own bracketing search, not from scipy.optimize (~0.1 s to import)
     code = ("import warnings\nimport numpy as np\nfrom febeam import sdof\n"
             "from febeam.frequency.qeff import RecordLimitWarning\nfrom febeam.frequency.sweep import sweep\n"
             "system = sdof(1.0, 100.0**2, 2 * 0.01 * 100.0)\n"

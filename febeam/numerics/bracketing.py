@@ -14,18 +14,19 @@ Both keep a bracket that provably contains the answer and stop on an
 absolute-plus-relative width, so the tolerance of the result is known in
 advance.  Written on the standard library alone: the closed-form Q_eff of a
 sweep (:mod:`febeam.frequency.theory`) needs a few such roots, and they are
-not worth the import of :mod:`scipy.optimize` (~0.2 s).
+not worth the import of :mod:`scipy.optimize` (~0.1 s of CPU after the rest of a run).
 """
 
 from __future__ import annotations
 
 import math
+import sys
 from typing import Callable
 
 from .. import _checks
 from ..errors import AnalysisError, ConvergenceError
 
-EPS = 2.220446049250313e-16  # double-precision machine epsilon
+EPS = sys.float_info.epsilon  # 2.2e-16, double precision
 _GOLDEN_STEP = (3.0 - math.sqrt(5.0)) / 2.0  # 0.382: a golden-section point divides its bracket 0.382 : 0.618
 
 
