@@ -50,11 +50,12 @@ _DEGENERATE = 1e-3  # |sigma - lambda| T below which the divided difference is s
 _EPS = float(np.finfo(float).eps)
 _DENSE_LIMIT = 400  # DOFs
 #: Time of a sweep: a fixed cost per omega_i curve (its Q_eff reading) [s] plus one per (omega_i, omega0,
-#: eigenvalue) term [s] (measured: 25 x 61 drives of the 80-DOF acrylic beam, 160 eigenvalues and the refined
-#: windows, 3.45e6 terms: 0.29 s on one core since the grid's exponentials are formed per pole and per drive,
-#: 7e-8 s a term after the 0.05 s of the curves; the 1-DOF sweeps are dominated by the per-curve cost).
+#: eigenvalue) term [s] (measured on one core, 80-DOF acrylic beam, 160 eigenvalues and the refined windows,
+#: after its 0.03 s eigendecomposition and 2e-3 s a curve: 25 x 61 drives, 3.45e6 terms, 0.12 s, 1.1e-8 s a
+#: term; 25 x 601 and 10 x 2001 drives, 2.5e-8 and 3.2e-8 s a term; the 1-DOF sweeps are dominated by the
+#: per-curve cost).
 SECONDS_PER_CURVE = 2e-3
-SECONDS_PER_TERM = 7e-8
+SECONDS_PER_TERM = 3e-8
 REDUCTIONS = ("auto", "dense", "modal")
 DEFAULT_REDUCED_MODES = 20  # modes kept by the modal reduction when neither n_modes nor omega_max is given
 REDUCED_CUTOFF = 200.0  # sweep(): keep the modes up to this multiple of the highest drive frequency
