@@ -46,14 +46,16 @@ from ..modal.state_space import complex_modes
 from ..model.location import Location, locate
 from ..model.system import LinearSystem
 
-_DEGENERATE = 1e-3  # |sigma - lambda| T below which the divided difference is summed directly
+_DEGENERATE = 1e-3  # |sigma - lambda| T below which the divided difference is summed over the samples
+_EPS = float(np.finfo(float).eps)
 _DENSE_LIMIT = 400  # DOFs
 #: Time of a sweep: a fixed cost per omega_i curve (its Q_eff reading) [s] plus one per (omega_i, omega0,
-#: eigenvalue) term [s] (measured: 25 x 61 drives of the 80-DOF acrylic beam, 160 eigenvalues and the refined
-#: windows, 3.45e6 terms: 0.29 s on one core since the grid's exponentials are formed per pole and per drive,
-#: 7e-8 s a term after the 0.05 s of the curves; the 1-DOF sweeps are dominated by the per-curve cost).
+#: eigenvalue) term [s] (measured on one core, 80-DOF acrylic beam, 160 eigenvalues and the refined windows,
+#: after its 0.03 s eigendecomposition and 2e-3 s a curve: 25 x 61 drives, 3.45e6 terms, 0.12 s, 1.1e-8 s a
+#: term; 25 x 601 and 10 x 2001 drives, 2.5e-8 and 3.2e-8 s a term; the 1-DOF sweeps are dominated by the
+#: per-curve cost).
 SECONDS_PER_CURVE = 2e-3
-SECONDS_PER_TERM = 7e-8
+SECONDS_PER_TERM = 3e-8
 REDUCTIONS = ("auto", "dense", "modal")
 DEFAULT_REDUCED_MODES = 20  # modes kept by the modal reduction when neither n_modes nor omega_max is given
 REDUCED_CUTOFF = 200.0  # sweep(): keep the modes up to this multiple of the highest drive frequency
@@ -273,6 +275,51 @@ def _geometric(q: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
+def _divided_geometric(a: complex, delta: complex, n: int) -> complex:
+    """``(G(a + delta) - G(a)) / delta`` with ``G(q) = sum_{m<n} e^{q m}``, for ``|n delta| < _DEGENERATE``.
+
+    Parameters
+    ----------
+    a : complex
+        ``(s_k + omega_i - i nu) dt``, a pole's exponent per sample [-].
+    delta : complex
+        ``(sigma - s_k) dt``, the drive's offset from the pole per sample [-], ``n |delta| < 1e-3``.
+    n : int
+        Samples in the record.
+
+    Returns
+    -------
+    complex
+        :math:`\\sum_{m<n} m\\,e^{a m}\\,\\varphi_1(m\\delta)` [-] (``drive_response`` multiplies it by dt).
+
+    Notes
+    -----
+    With :math:`\\varphi_1(x) = \\sum_{j \\ge 0} x^j/(j+1)!` the sum is the series of moments
+
+    .. math:: \\sum_{j \\ge 0} \\frac{\\delta^j}{(j+1)!} S_{j+1}, \\qquad S_p = \\sum_{m<n} m^p e^{a m},
+
+    each moment one pass over the samples of :math:`e^{a m}`, formed as the products
+    :math:`e^{a b i} e^{a j}` (m = b i + j, b ~ sqrt n: 2 sqrt n exponentials, each product within
+    2 eps).  Term j is at most
+    :math:`(n|\\delta|)^j/(j+1)!` times :math:`\\sum_m m |e^{am}|`, the scale of the sum's own round-off,
+    so the series stops at the first term below eps / 16 of that: 2 terms for a drive on the pole to
+    round-off, 5 at :math:`n|\\delta| = 10^{-3}`.
+    """
+    m = np.arange(n, dtype=float)
+    block = math.isqrt(n - 1) + 1  # e^{a m} = e^{a block i} e^{a j}, m = block i + j: 2 sqrt(n) exponentials
+    w = (np.exp((a * block) * np.arange(block))[:, None] * np.exp(a * np.arange(block))[None, :]).ravel()[:n]
+    reach = abs(delta) * n  # < _DEGENERATE
+    total = 0j
+    coef = 1.0 + 0j  # delta^(j - 1) / j!
+    for j in range(1, 40):
+        w *= m  # m^j e^{a m}: the terms of S_j
+        total += coef * w.sum()
+        if reach**j / math.factorial(j + 1) < _EPS / 16:
+            return complex(total)
+        coef *= delta / (j + 1)
+    raise AssertionError(f"the moment series did not converge at n |delta| = {reach:g}")  # pragma: no cover
+
+
 #: |e^q - 1| below which :func:`_geometric_grid` evaluates G(q) by :func:`_geometric` (expm1: no cancellation)
 _CLOSE = 0.5
 
@@ -288,14 +335,18 @@ def _geometric_grid(a: np.ndarray, nu: np.ndarray, dt: float, n: int) -> np.ndar
     that the divided differences near a pole keep expm1's accuracy.
     """
     with np.errstate(under="ignore", over="ignore", invalid="ignore"):
-        e = np.exp(a * dt)[None, :] * np.exp(-1j * dt * nu)[:, None]
+        step = np.exp(a * dt)
+        e = step[None, :] * np.exp(-1j * dt * nu)[:, None]
         big = np.exp(a * (n * dt))[None, :] * np.exp(-1j * (n * dt) * nu)[:, None]
         big -= 1.0
         e -= 1.0
         out = big
         out /= e
-    j, k = np.nonzero(np.abs(e) < _CLOSE)
+        # |e^q - 1| >= ||e^{a dt}| - 1|: only the poles with |e^{a dt}| within 1 -+ 0.6 can have entries near them
+        cols = np.flatnonzero(np.abs(np.abs(step) - 1.0) < _CLOSE + 0.1)
+    j, k = np.nonzero(np.abs(e[:, cols]) < _CLOSE)
     if j.size:
+        k = cols[k]  # cols ascending: the entries in the row-major order of the whole grid
         out[j, k] = _geometric((a[k] - 1j * nu[j]) * dt, n)
     return out
 
@@ -350,7 +401,7 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
               \\frac{G(\\sigma_\\pm + \\omega_i - i\\nu) - G(s_k + \\omega_i - i\\nu)}{\\sigma_\\pm - s_k}.
 
     When :math:`|\\sigma_\\pm - s_k|\\,T < 10^{-3}` (drive at a pole) the
-    divided difference is summed directly over the samples.
+    divided difference is summed over the samples (:func:`_divided_geometric`).
     """
     omega_i = _checks.finite("omega_i", omega_i, AnalysisError)
     duration, dt, n = _record(duration, dt)
@@ -365,23 +416,34 @@ def drive_response(model: ExponentialModel, omega_i: float, omega0, *, duration:
             f"z = e^(omega_i t) x grows as e^({growth:.4g} t) and overflows within T = {duration:g} s; "
             f"use omega_i <= {(EXP_LIMIT / duration) - float(np.max(model.lam.real)):.4g} rad/s or a shorter record"
         )
-    nu = w0 if bin == "exact" else np.round(w0 * n * dt / (2 * math.pi)) * (2 * math.pi / (n * dt))
+    return _response(model, omega_i, w0, _read_at(w0, n, dt, bin), duration, dt, n)
+
+
+def _read_at(w0: np.ndarray, n: int, dt: float, bin: str) -> np.ndarray:
+    """The frequencies [rad/s] at which the DTFT of each drive's record is read: omega0, or its nearest FFT bin."""
+    return w0 if bin == "exact" else np.round(w0 * n * dt / (2 * math.pi)) * (2 * math.pi / (n * dt))
+
+
+def _response(model: ExponentialModel, omega_i: float, w0: np.ndarray, nu: np.ndarray, duration: float, dt: float,
+              n: int) -> np.ndarray:
+    """:func:`drive_response` for arguments it has checked (``nu`` from :func:`_read_at`, ``n = duration / dt``)."""
     lam = model.lam[None, :]
     Gk = _geometric_grid(model.lam + omega_i, nu, dt, n)  # (n_freq, n_modes)
     total = np.zeros(w0.size, dtype=complex)
-    t = None
+    # |sigma - s_k| >= |Re(sigma - s_k)| = |omega_i + Re s_k|: only these poles can have a drive on them
+    near = np.flatnonzero(np.abs(-omega_i - model.lam.real) * duration < 2 * _DEGENERATE)
+    d = np.empty_like(Gk)  # sigma - s_k and the divided differences, one buffer each for both signs
+    dd = np.empty_like(Gk)
     for sign in (1.0, -1.0):
         sig = (-omega_i + sign * 1j * w0)[:, None]
         Gs = _geometric((sign * 1j * w0 - 1j * nu)[:, None] * dt, n)
-        d = sig - lam
-        degenerate = np.abs(d) * duration < _DEGENERATE
+        np.subtract(sig, lam, out=d)
+        np.subtract(Gs, Gk, out=dd)
         with np.errstate(divide="ignore", invalid="ignore"):
-            dd = (Gs - Gk) / d
-        if np.any(degenerate):
-            if t is None:
-                t = dt * np.arange(n)
-            for i, k in zip(*np.nonzero(degenerate)):
-                dd[i, k] = np.sum(np.exp((model.lam[k] + omega_i - 1j * nu[i]) * t) * t * phi1(d[i, k] * t))
+            dd /= d
+        rows, cols = np.nonzero(np.abs(d[:, near]) * duration < _DEGENERATE)
+        for i, k in zip(rows, near[cols]):
+            dd[i, k] = dt * _divided_geometric((model.lam[k] + omega_i - 1j * nu[i]) * dt, d[i, k] * dt, n)
         total += sign * (dd @ model.residue + model.static * Gs[:, 0]) / 2j  # static part: D sin(omega0 t_n)
     return 2.0 * total / n
 
@@ -597,8 +659,8 @@ def _windows(model: ExponentialModel, w0: np.ndarray, windows):
     return tuple(out), tuple(modes_), np.array(pls, dtype=complex)
 
 
-def _window_qeff(model, wi, w0, resp, window, *, duration, dt, method, refine, n_refine, bin):
-    """Q_eff of one window's curve (``resp`` on ``w0``; ``model`` re-evaluates it on the fine grid)."""
+def _window_qeff(model, wi, w0, resp, window, *, duration, dt, n, method, refine, n_refine, bin):
+    """Q_eff of one window's curve (``resp`` on ``w0``; ``model`` re-evaluates it on the fine grid; n = T / dt)."""
     lo, hi = window
     keep = (w0 >= lo) & (w0 <= hi)
     w, a = w0[keep], np.abs(resp[keep])
@@ -616,7 +678,8 @@ def _window_qeff(model, wi, w0, resp, window, *, duration, dt, method, refine, n
     # two coarse steps beyond the bracketing samples keep the fine grid's own edges inside the data
     step = coarse.grid_step
     fine = np.linspace(max(wl - 2 * step, w[0]), min(wh + 2 * step, w[-1]), n_refine)
-    af = np.abs(drive_response(model, wi, fine, duration=duration, dt=dt, bin=bin))
+    # inside the window of the omega0 grid whose curve drive_response has just checked at this omega_i
+    af = np.abs(_response(model, wi, fine, _read_at(fine, n, dt, bin), duration, dt, n))
     return estimate(fine, af, method, **kw)
 
 
@@ -711,7 +774,7 @@ def sweep(system: LinearSystem, omega_i, omega0, *, duration: float, dt: float, 
     w0 = _omega_grid("omega0", omega0, minimum=0.0)
     if w0.size < 3 or np.any(np.diff(w0) <= 0):
         raise AnalysisError("omega0 must be a strictly increasing grid of at least 3 frequencies [rad/s]")
-    duration, dt, _ = _record(duration, dt)
+    duration, dt, n = _record(duration, dt)
     model = exponential_model(system, force, output, omega_max=REDUCED_CUTOFF * float(w0.max()))
     budget.require_memory("omega_i x omega0", f"{wi_grid.size} x {w0.size}",
                           16 * (wi_grid.size * w0.size + 4 * w0.size * model.lam.size), "the complex responses")
@@ -730,7 +793,7 @@ def sweep(system: LinearSystem, omega_i, omega0, *, duration: float, dt: float, 
             used = alone[mode] if own else model
             curve = drive_response(used, float(wi), w0, duration=duration, dt=dt, bin=bin) if own else resp
             try:
-                row.append(_window_qeff(used, float(wi), w0, curve, win, duration=duration, dt=dt, method=method,
+                row.append(_window_qeff(used, float(wi), w0, curve, win, duration=duration, dt=dt, n=n, method=method,
                                         refine=refine, n_refine=n_refine, bin=bin))
             except AnalysisError as exc:
                 if on_error == "raise":
