@@ -1,4 +1,4 @@
-"""The analytic signal on scipy.fft against scipy.signal.hilbert and against closed forms."""
+"""The analytic signal on numpy.fft against scipy.signal.hilbert and against closed forms."""
 
 import numpy as np
 import pytest

@@ -38,7 +38,8 @@ def test_chirp_z_is_scipys_to_the_bit_and_the_geometric_series_on_a_run_sized_re
         grid = 300.0 + 0.04 * np.arange(m)
         step = (grid[-1] - grid[0]) / (m - 1)  # the grid's own step, as spectrum reads it
         ref = scipy.signal.CZT(size, m=m, w=complex(np.exp(-1j * step * dt)), a=complex(np.exp(1j * grid[0] * dt)))(x)
-        assert np.array_equal(sp._dtft_czt(x, dt, grid), ref)
+        # the same arithmetic on the same pocketfft (numpy's): equal to round-off (to the bit, with numpy 2.4)
+        assert np.max(np.abs(sp._dtft_czt(x, dt, grid) - ref)) <= 1e-13 * np.max(np.abs(ref))
 
 
 def test_dtft_of_exponential_is_the_geometric_series():
@@ -189,3 +190,10 @@ def test_load_band_refuses_a_single_tone_and_accepts_a_burst():
         sp.load_band(t, np.zeros_like(t))
     with pytest.raises(AnalysisError, match="level"):
         sp.load_band(t, burst, level=1.5)
+
+
+def test_fft_length_is_scipys_next_fast_len_for_complex_data():
+    import scipy.fft
+
+    for n in [*range(1, 2000), 2**20 + 1, 1_000_001, 2_002_499, 3**13 + 1, 11**6 - 1, 7**7 + 3]:
+        assert sp._fast_length(n) == scipy.fft.next_fast_len(n, real=False), n

@@ -151,29 +151,48 @@ def _dtft_direct(xw: np.ndarray, dt: float, w: np.ndarray) -> np.ndarray:
     return out
 
 
+def _fast_length(n: int) -> int:
+    """The smallest 11-smooth integer >= n (a product of powers of 2, 3, 5, 7 and 11): an FFT length
+    pocketfft transforms fast (the choice of :func:`scipy.fft.next_fast_len` for complex data)."""
+    best = 1 << (n - 1).bit_length()  # the power of two
+    p11 = 1
+    while p11 < best:
+        p7 = p11
+        while p7 < best:
+            p5 = p7
+            while p5 < best:
+                p3 = p5
+                while p3 < best:
+                    q = -(-n // p3)  # p3 times the smallest power of two >= n / p3
+                    best = min(best, p3 << (q - 1).bit_length())
+                    p3 *= 3
+                p5 *= 5
+            p7 *= 7
+        p11 *= 11
+    return best
+
+
 class _ChirpZ:
     """The chirp z-transform :math:`X_k = \\sum_{n<N} x_n a^{-n} w^{nk}`, k < m, by Bluestein's FFT convolution.
 
-    The arithmetic of :class:`scipy.signal.CZT` (scipy 1.17), step for step, on :mod:`scipy.fft`: the same
-    numbers, to the bit, without importing scipy.signal, which takes about a second (it pulls in
-    scipy.stats) and which nothing else of a run needs.
+    The arithmetic of :class:`scipy.signal.CZT` (scipy 1.17), step for step, on :mod:`numpy.fft` (the
+    pocketfft scipy.fft also runs): without importing scipy.signal, which takes about a second (it pulls
+    in scipy.stats), nor scipy.fft, which pulls in scipy.special (0.07 s), neither of which anything else
+    of a run needs.
     """
 
     def __init__(self, n: int, m: int, w: complex, a: complex) -> None:
-        import scipy.fft
-
         k = np.arange(max(m, n), dtype=np.min_scalar_type(-max(m, n) ** 2))
         wk2 = w ** (k**2 / 2.0)
         a = 1.0 * a
-        self._fft, self._ifft = scipy.fft.fft, scipy.fft.ifft
-        self._nfft = scipy.fft.next_fast_len(n + m - 1)
+        self._nfft = _fast_length(n + m - 1)
         self._awk2 = a ** -k[:n] * wk2[:n]
-        self._fwk2 = scipy.fft.fft(1 / np.hstack((wk2[n - 1:0:-1], wk2[:m])), self._nfft)
+        self._fwk2 = np.fft.fft(1 / np.hstack((wk2[n - 1:0:-1], wk2[:m])), self._nfft)
         self._wk2 = wk2[:m]
         self._yidx = slice(n - 1, n + m - 1)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        y = self._ifft(self._fwk2 * self._fft(x * self._awk2, self._nfft))
+        y = np.fft.ifft(self._fwk2 * np.fft.fft(x * self._awk2, self._nfft))
         return y[..., self._yidx] * self._wk2
 
 

@@ -9,7 +9,7 @@ from everywhere else:
 * :mod:`.timegrid` — checks of uniform time grids and record lengths, and the
   grid described without its samples (:class:`~.timegrid.UniformGrid`);
 * :mod:`.analytic` — the analytic signal of a real record and its modulus,
-  the Hilbert envelope (on :mod:`scipy.fft`, imported when first used);
+  the Hilbert envelope (on :mod:`numpy.fft`);
 * :mod:`.block_response` — outputs of a diagonal linear recurrence (exact modal
   coordinates) a block of steps at a time, as matrix products.
 

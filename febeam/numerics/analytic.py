@@ -3,8 +3,9 @@
 The discrete construction (Marple 1999, as :func:`scipy.signal.hilbert`): the
 FFT of the record, the negative frequencies set to zero, the positive ones
 doubled, DC (and, for an even length, the Nyquist bin) kept once, then the
-inverse FFT.  Written on :mod:`scipy.fft` alone, so that the envelope does not
-import :mod:`scipy.signal` (and with it :mod:`scipy.stats`, ~0.7 s).
+inverse FFT.  Written on :mod:`numpy.fft` alone, so that the envelope does not
+import :mod:`scipy.signal` (and with it :mod:`scipy.stats`, ~0.7 s) nor :mod:`scipy.fft`
+(and with it :mod:`scipy.special`, ~0.07 s).
 """
 
 from __future__ import annotations
@@ -33,8 +34,6 @@ def analytic_signal(x) -> np.ndarray:
     AnalysisError
         ``x`` is complex or has no samples.
     """
-    import scipy.fft
-
     x = np.asarray(x)
     if np.iscomplexobj(x):
         raise AnalysisError(f"the analytic signal needs a real record, got dtype {x.dtype}")
@@ -49,7 +48,7 @@ def analytic_signal(x) -> np.ndarray:
         h[1:n // 2] = 2.0
     else:
         h[1:(n + 1) // 2] = 2.0
-    return scipy.fft.ifft(scipy.fft.fft(x, axis=-1) * h, axis=-1)
+    return np.fft.ifft(np.fft.fft(x, axis=-1) * h, axis=-1)
 
 
 def hilbert_envelope(x) -> np.ndarray:
