@@ -40,6 +40,21 @@ def test_any_other_exception_is_a_bug_and_surfaces(monkeypatch, exc):
     assert info.value is exc
 
 
+def test_a_damaged_zip_archive_is_a_user_error(monkeypatch, capsys, tmp_path):
+    # the shell recognises zipfile's error without importing zipfile itself: raised here by zipfile for real
+    import zipfile
+
+    damaged = tmp_path / "damaged.zip"
+    damaged.write_bytes(b"PK\x03\x04 not a zip archive")
+
+    def read_it(args):
+        zipfile.ZipFile(damaged)
+
+    monkeypatch.setattr(modes_cli, "run", read_it)
+    assert main(["modes", str(ROOT / "models" / "sdof.toml")]) == 2
+    assert capsys.readouterr().err == "febeam modes: error: File is not a zip file\n"
+
+
 def test_argparse_errors_are_one_line(capsys):
     assert main(["modes"]) == 2
     err = capsys.readouterr().err

@@ -22,7 +22,6 @@ import signal
 import sys
 import threading
 import warnings
-import zipfile
 
 from ..errors import FebeamError
 from ..threads import short_idle_spin
@@ -152,7 +151,7 @@ def _run(argv: list[str] | None) -> int:
             warnings.simplefilter("default")
             warnings.showwarning = _show_warning
             return int(args._run(args) or 0)
-    except (FebeamError, zipfile.BadZipFile) as exc:
+    except FebeamError as exc:
         print(f"febeam {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except OSError as exc:
@@ -167,6 +166,21 @@ def _run(argv: list[str] | None) -> int:
     except KeyboardInterrupt:
         print(f"febeam {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:
+        if not _is_bad_zip(exc):
+            raise
+        print(f"febeam {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+
+
+def _is_bad_zip(exc: BaseException) -> bool:
+    """Whether ``exc`` is a damaged zip archive (:class:`zipfile.BadZipFile`), a user's error.
+
+    Asked of :mod:`sys.modules` rather than imported: a command that never loaded :mod:`zipfile` (a run
+    loads it only to write its time series) cannot have raised one, and its start need not load it.
+    """
+    zipfile = sys.modules.get("zipfile")
+    return zipfile is not None and isinstance(exc, zipfile.BadZipFile)
 
 
 def _silence_stdout() -> None:

@@ -31,7 +31,6 @@ import json
 import math
 import re
 import time
-import zipfile
 import zlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -288,6 +287,8 @@ def _write_npz(path, arrays: Mapping[str, np.ndarray]) -> None:
     and saved 4 %; the rest deflate at level 1 (zlib's fastest: 3 % larger than its default level,
     several times faster on a time grid).  Any npz reader reads both kinds of member.
     """
+    import zipfile  # here, not at import: a run starts without it
+
     with zipfile.ZipFile(path, "w", allowZip64=True) as zf:
         for key, value in arrays.items():
             value = np.asanyarray(value)
@@ -446,6 +447,8 @@ def _record(cols: dict, meta: dict) -> Record:
 
 
 def _read_npz(path: Path) -> dict[str, tuple[dict, dict]]:
+    import zipfile
+
     try:
         data = np.load(path, allow_pickle=False)
     except (FileNotFoundError, IsADirectoryError, PermissionError):
