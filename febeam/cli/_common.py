@@ -1,4 +1,9 @@
-"""Pieces shared by the subcommands: the model argument, JSON output, tables."""
+"""Pieces shared by the subcommands: the model argument, JSON output, tables.
+
+The model reader (and with it scipy's sparse and dense linear algebra and the modal solvers, which
+calibration needs) is imported by :func:`load`, not here: declaring a subcommand's options, and so
+``febeam <command> --help``, does not load them.
+"""
 
 from __future__ import annotations
 
@@ -7,12 +12,14 @@ import json
 import math
 import sys
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..errors import ModelError
-from ..model.modelfile import Model, load_model
+
+if TYPE_CHECKING:
+    from ..model.modelfile import Model
 
 
 def add_model_arg(parser: argparse.ArgumentParser) -> None:
@@ -46,6 +53,8 @@ def location_arg(text: str) -> float | str:
 
 def load(args: argparse.Namespace) -> Model:
     """Load the model named on the command line."""
+    from ..model.modelfile import load_model
+
     return load_model(args.model)
 
 
