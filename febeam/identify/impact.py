@@ -38,7 +38,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 
 from .. import _checks
 from ..errors import AnalysisError
@@ -395,6 +394,8 @@ def local_fit(omega, H, omega_n: float, zeta: float, *, n_stable: int = 0) -> Mo
 
     lower = [0.5 * omega_n, 1e-8] + [-np.inf] * 6
     upper = [2.0 * omega_n, 0.999] + [np.inf] * 6
+    import scipy.optimize  # here: scipy.optimize takes a tenth of a second or more to import, and only the fit needs it
+
     sol = scipy.optimize.least_squares(resid, p0, x_scale=x_scale, bounds=(lower, upper), method="trf",
                                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=400)
     r = sol.fun
