@@ -128,3 +128,36 @@ def test_run_frames_do_not_load_scipy_signal():
             f"run = run_experiment(load_model({str(MODELS / 'acrylic.toml')!r}), progress=False)\n"
             "assert all(s.w_frames.shape == (3000, 41) for s in run.simulations)")
     assert "scipy.signal" not in _loaded_after(code, ("scipy.signal",))
+
+
+#: What `febeam run` must not have loaded when its experiment is computed, before it writes anything: the
+#: presentation libraries and the file writers' libraries (meshio for modes.vtu, h5py for the XDMF heavy
+#: data, zipfile for timeseries.npz) load where their files are written; scipy.optimize and scipy.signal
+#: are needed by no part of the computation.
+UNUSED_BEFORE_THE_RUN_WRITES = (*HEAVY, "scipy.optimize", "zipfile")
+
+
+def test_run_computes_its_experiment_before_loading_any_writer_or_presentation_library():
+    # the command's own steps: the parser of `run` alone, the model, the experiment
+    code = ("from febeam.cli import main as m\n"
+            "m.short_idle_spin()\nm.defer_numpy_submodules()\n"
+            f"argv = ['run', {str(MODELS / 'acrylic.toml')!r}]\n"
+            "args = m.build_parser(argv).parse_args(argv)\n"
+            "from febeam.cli._common import load\nfrom febeam.experiment.run import run_experiment\n"
+            "run = run_experiment(load(args), progress=False)\n"
+            "assert [round(s.q_eff, 3) for s in run.simulations] == [17.602, 31.974, 980.551], run")
+    assert _loaded_after(code, UNUSED_BEFORE_THE_RUN_WRITES) == []
+
+
+@pytest.mark.parametrize("command", ["run", "design", "export", "identify", "qeff", "validate"])
+def test_declaring_a_subcommands_options_loads_no_solver(command):
+    # `febeam <command> --help` and the parser of a command whose module needs no model at import: the model
+    # reader (scipy's linear algebra, the modal solvers) and scipy.optimize load when the command runs
+    code = f"from febeam.cli.main import build_parser\nbuild_parser([{command!r}])"
+    names = ("febeam.model.modelfile", "scipy.sparse", "scipy.linalg", "scipy.optimize", *HEAVY)
+    assert _loaded_after(code, names) == []
+
+
+def test_top_level_help_loads_no_optimizer_or_presentation_library():
+    code = "from febeam.cli.main import build_parser\nbuild_parser([]).format_help()"
+    assert _loaded_after(code, HEAVY + ("scipy.optimize",)) == []
