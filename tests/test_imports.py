@@ -161,3 +161,14 @@ def test_declaring_a_subcommands_options_loads_no_solver(command):
 def test_top_level_help_loads_no_optimizer_or_presentation_library():
     code = "from febeam.cli.main import build_parser\nbuild_parser([]).format_help()"
     assert _loaded_after(code, HEAVY + ("scipy.optimize",)) == []
+
+
+def test_xdmf_deflection_is_written_without_meshio(tmp_path):
+    # meshio writes modes.vtu only; the XDMF series are febeam's own XML (and h5py's HDF5)
+    code = ("import numpy as np\nimport febeam\nfrom febeam.viz.export import write_deflection_xdmf\n"
+            "system = febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=4).system()\n"
+            "t = np.linspace(0.0, 1.0, 5)\n"
+            f"path = write_deflection_xdmf(system, t, np.ones((5, system.n_dof)), {str(tmp_path / 'u.xdmf')!r}, "
+            "heavy='xml')\n"
+            "assert path.stat().st_size > 0")
+    assert _loaded_after(code, ("meshio",)) == []

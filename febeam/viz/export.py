@@ -1,4 +1,4 @@
-"""ParaView files through meshio: mode shapes (.vtu) and transient deflection (.xdmf).
+"""ParaView files: mode shapes (.vtu, through meshio) and transient deflection (.xdmf, :mod:`febeam.viz.xdmf`).
 
 The structure is written as VTK line cells along the x axis (one cell per
 beam element; a lumped chain as its masses at x = 1, 2, ... [m]).  Deflections
@@ -19,14 +19,13 @@ from ..model.system import LinearSystem
 from .shapes import nodal_deflection, nodal_rotation, node_positions
 
 
-def _points_cells(system: LinearSystem, x: np.ndarray | None = None):
-    """The points (x, 0, 0) [m] (default: :func:`node_positions`) joined by line cells in order."""
-    import meshio
-
+def _points_lines(system: LinearSystem, x: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The points (x, 0, 0) [m] (default: :func:`node_positions`), shape (n, 3), and the line cells joining
+    them in order, shape (n - 1, 2) (point indices)."""
     x = node_positions(system) if x is None else np.asarray(x, dtype=float)
     points = np.column_stack([x, np.zeros_like(x), np.zeros_like(x)])
     lines = np.column_stack([np.arange(len(x) - 1), np.arange(1, len(x))]).astype(np.int64)
-    return points, [meshio.CellBlock("line", lines)]
+    return points, lines
 
 
 def _up(w: np.ndarray) -> np.ndarray:
@@ -99,7 +98,7 @@ def write_modes_vtu(system: LinearSystem, modal, path: str | os.PathLike) -> Pat
     if shapes.ndim != 2 or shapes.shape[0] != system.n_dof:
         raise AnalysisError(f"modal.shapes must have shape ({system.n_dof}, n_modes) for {system.name!r}, "
                             f"got {shapes.shape}")
-    points, cells = _points_cells(system)
+    points, lines = _points_lines(system)
     w = nodal_deflection(system, shapes.T)  # (n_modes, n_points)
     scale = display_scale(system, w)
     point_data = {}
@@ -112,7 +111,7 @@ def write_modes_vtu(system: LinearSystem, modal, path: str | os.PathLike) -> Pat
         th = nodal_rotation(system, shapes.T)
         for j in range(shapes.shape[1]):
             point_data[f"mode_{j + 1}_theta"] = th[j].copy()
-    mesh = meshio.Mesh(points, cells, point_data=point_data)
+    mesh = meshio.Mesh(points, [meshio.CellBlock("line", lines)], point_data=point_data)
     with atomic_path(path, suffix=".vtu") as tmp:
         meshio.write(tmp, mesh, file_format="vtu")
     return Path(path)
@@ -227,7 +226,7 @@ def write_nodal_deflection_xdmf(
         if x.ndim != 1 or len(x) < 1 or not np.all(np.isfinite(x)) or np.any(np.diff(x) <= 0):
             raise AnalysisError(f"x must be a 1-D array of increasing, finite positions [m], "
                                 f"got shape {x.shape}")
-    points, cells = _points_cells(system, x)
+    points, lines = _points_lines(system, x)
     out = []
     for entry in series:
         try:
@@ -246,5 +245,5 @@ def write_nodal_deflection_xdmf(
         vec = np.zeros((len(keep), len(points), 3))
         vec[:, :, 2] = wk
         out.append(XdmfSeries(str(name), t[keep], {"deflection": vec, "w": wk}, dict(info)))
-    return write_xdmf_series(path, points, cells[0].data, out, heavy=heavy,
+    return write_xdmf_series(path, points, lines, out, heavy=heavy,
                              info={"source": "febeam", "units": "t [s], x and w [m]", "system": system.name})
