@@ -144,3 +144,47 @@ def test_sweep_q_eff_and_its_record_bound_load_no_optimizer():
             "assert any(issubclass(w.category, RecordLimitWarning) for w in seen), [str(w.message) for w in seen]\n"
             "assert np.all(np.isfinite(res.q_eff)), res.q_eff")
     assert _loaded_after(code, ("scipy.optimize",)) == []
+
+
+#: What `febeam run` must not have loaded when its experiment is computed, before it writes anything: the
+#: presentation libraries and the file writers' libraries (meshio for modes.vtu, h5py for the XDMF heavy
+#: data, zipfile for timeseries.npz) load where their files are written; scipy.optimize, scipy.signal and
+#: scipy.fft (with scipy.special: the transforms run on numpy.fft) are needed by no part of the computation.
+UNUSED_BEFORE_THE_RUN_WRITES = (*HEAVY, "scipy.optimize", "scipy.fft", "scipy.special", "zipfile")
+
+
+def test_run_computes_its_experiment_before_loading_any_writer_or_presentation_library():
+    # the command's own steps: the parser of `run` alone, the model, the experiment
+    code = ("from febeam.cli import main as m\n"
+            "m.short_idle_spin()\nm.defer_numpy_submodules()\n"
+            f"argv = ['run', {str(MODELS / 'acrylic.toml')!r}]\n"
+            "args = m.build_parser(argv).parse_args(argv)\n"
+            "from febeam.cli._common import load\nfrom febeam.experiment.run import run_experiment\n"
+            "run = run_experiment(load(args), progress=False)\n"
+            "assert [round(s.q_eff, 3) for s in run.simulations] == [17.602, 31.974, 980.551], run")
+    assert _loaded_after(code, UNUSED_BEFORE_THE_RUN_WRITES) == []
+
+
+@pytest.mark.parametrize("command", ["run", "design", "export", "identify", "qeff", "validate"])
+def test_declaring_a_subcommands_options_loads_no_solver(command):
+    # `febeam <command> --help` and the parser of a command whose module needs no model at import: the model
+    # reader (scipy's linear algebra, the modal solvers) and scipy.optimize load when the command runs
+    code = f"from febeam.cli.main import build_parser\nbuild_parser([{command!r}])"
+    names = ("febeam.model.modelfile", "scipy.sparse", "scipy.linalg", "scipy.optimize", *HEAVY)
+    assert _loaded_after(code, names) == []
+
+
+def test_top_level_help_loads_no_optimizer_or_presentation_library():
+    code = "from febeam.cli.main import build_parser\nbuild_parser([]).format_help()"
+    assert _loaded_after(code, HEAVY + ("scipy.optimize",)) == []
+
+
+def test_xdmf_deflection_is_written_without_meshio(tmp_path):
+    # meshio writes modes.vtu only; the XDMF series are febeam's own XML (and h5py's HDF5)
+    code = ("import numpy as np\nimport febeam\nfrom febeam.viz.export import write_deflection_xdmf\n"
+            "system = febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=4).system()\n"
+            "t = np.linspace(0.0, 1.0, 5)\n"
+            f"path = write_deflection_xdmf(system, t, np.ones((5, system.n_dof)), {str(tmp_path / 'u.xdmf')!r}, "
+            "heavy='xml')\n"
+            "assert path.stat().st_size > 0")
+    assert _loaded_after(code, ("meshio",)) == []
