@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.atomic import atomic_path
+from ..io.atomic import atomic_path, write_bytes
 from ..errors import AnalysisError
 from ..model.system import LinearSystem
 from ..numerics.analytic import hilbert_envelope
@@ -97,18 +97,99 @@ def _plot(ax, x, y, *args, **kw):
     return ax.plot(x, y, *args, **kw)
 
 
+#: Settings of :func:`save_figure`'s draw, local to it (the caller's rcParams are left alone): glyphs drawn
+#: without hinting, which costs a fifth less of the draw (measured on the figures of ``febeam run``); at 150 dpi
+#: the text reads the same, a shade lighter.
+SAVE_RC = {"text.hinting": "no_hinting"}
+
+
 def save_figure(fig, path: str | os.PathLike, dpi: int = 150) -> Path:
     """Save ``fig`` atomically (temporary name, then rename); the suffix picks the format.
 
-    A PNG is compressed at zlib level 1: half the encoding time of the
-    default level 6 for files about 15 % larger (measured on the figures of
-    ``febeam run``); the pixels are the same.
+    The figure is drawn with :data:`SAVE_RC`.  A PNG is encoded by
+    :func:`png_bytes` (zlib level 1, every row filtered "Up"): a third of
+    the time of matplotlib's writer (PIL, which tries five filters on each
+    row), for files of about the same size; the pixels are the same.
     """
+    import matplotlib as mpl
+
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format=fmt, **({"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}))
-    return path
+    with mpl.rc_context(SAVE_RC):
+        if fmt != "png":
+            with atomic_path(path) as tmp:
+                fig.savefig(tmp, dpi=dpi, format=fmt)
+            return path
+        rgba = figure_pixels(fig, dpi)
+    return write_bytes(path, png_bytes(rgba, dpi=dpi, software=f"Matplotlib version{mpl.__version__}, "
+                                                                 "https://matplotlib.org/"))
+
+
+def figure_pixels(fig, dpi: float) -> np.ndarray:
+    """``fig`` drawn by Agg at ``dpi`` [1/in]: its pixels, shape (height, width, 4), uint8 RGBA, top row first."""
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="rgba")
+    data = np.frombuffer(buf.getbuffer(), dtype=np.uint8)
+    # Agg's canvas is the figure's size in pixels, truncated (RendererAgg takes int(width), int(height))
+    w, h = int(fig.get_figwidth() * dpi), int(fig.get_figheight() * dpi)
+    if data.size != 4 * w * h:
+        raise AnalysisError(f"the figure drew {data.size} bytes, not the {w} x {h} x 4 of its size at {dpi} dpi")
+    return data.reshape(h, w, 4)
+
+
+def png_bytes(rgba, *, dpi: float | None = None, software: str | None = None, level: int = 1) -> bytes:
+    """An image as PNG file contents: 8-bit RGBA, each row filtered "Up" (its difference to the row above).
+
+    Parameters
+    ----------
+    rgba : array_like of uint8, shape (height, width, 4)
+        Pixels, top row first.
+    dpi : float, optional
+        Resolution [1/in], written to the file (pHYs, in pixels per metre).
+    software : str, optional
+        The file's "Software" text.
+    level : int
+        zlib compression level, 0-9.
+
+    Returns
+    -------
+    bytes
+
+    Notes
+    -----
+    On figures (large white areas, horizontal and vertical lines) "Up" alone
+    compresses about as well as the per-row choice among the five PNG
+    filters, at a fraction of the time: the filtering is one vectorised
+    subtraction (modulo 256, as PNG defines it).
+    """
+    import struct
+    import zlib
+
+    a = np.asarray(rgba)
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 4 or a.shape[0] < 1 or a.shape[1] < 1:
+        raise AnalysisError(f"rgba must be uint8 of shape (height, width, 4), got {a.dtype} {a.shape}")
+    if int(level) != level or not 0 <= level <= 9:
+        raise AnalysisError(f"level must be a whole number 0-9, got {level!r}")
+    h, w = a.shape[:2]
+    rows = a.reshape(h, 4 * w)
+    lines = np.empty((h, 4 * w + 1), dtype=np.uint8)
+    lines[:, 0] = 2  # filter type Up; the first row's "above" is zeros, so it is the row itself
+    lines[0, 1:] = rows[0]
+    np.subtract(rows[1:], rows[:-1], out=lines[1:, 1:])  # uint8: modulo 256
+
+    def chunk(kind: bytes, body: bytes) -> bytes:
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
+
+    parts = [b"\x89PNG\r\n\x1a\n", chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))]
+    if dpi is not None:
+        per_metre = round(dpi / 0.0254)
+        parts.append(chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)))
+    if software:
+        parts.append(chunk(b"tEXt", b"Software\0" + software.encode("latin-1", "replace")))
+    parts += [chunk(b"IDAT", zlib.compress(lines, level)), chunk(b"IEND", b"")]
+    return b"".join(parts)
 
 
 def _1d(name: str, v, n: int | None = None) -> np.ndarray:
