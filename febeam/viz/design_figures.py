@@ -29,10 +29,10 @@ def design_plot(mode_design, axes=None):
         against time [s] on a log scale, the noise rms, the fitted decay and
         the usable record T_u.
     """
+    from .figures import fixed_figure, plain_log_labels
+
     m = mode_design
     if axes is None:
-        from .figures import fixed_figure
-
         fig = fixed_figure((11.0, 4.2), margins=(0.75, 0.15, 0.55, 0.32))
         gap = 0.8  # [in] for the tick labels (10^-6) and the label of the right panel's y axis
         fig.subplots_adjust(wspace=gap / ((11.0 - 0.75 - 0.15 - gap) / 2))
@@ -77,5 +77,7 @@ def design_plot(mode_design, axes=None):
     ax_e.set_ylabel(f"{m.response_quantity} [{m.response_unit}]")
     ax_e.set_title("response against the noise floor", y=1.0)
     ax_e.legend(fontsize=7)
+    plain_log_labels(ax_q)
+    plain_log_labels(ax_e)
     return fig
 

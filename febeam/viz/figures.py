@@ -23,8 +23,10 @@ extreme kept; ``get_lines()`` then holds those samples.
 
 from __future__ import annotations
 
+import functools
 import math
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -81,6 +83,68 @@ def _below(ax, points: float):
     from matplotlib.transforms import ScaledTranslation
 
     return ax.transAxes + ScaledTranslation(0.0, -points / 72.0, ax.figure.dpi_scale_trans)
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: A mathtext label of matplotlib's log formatter: $\mathdefault{[-][c\times]b^{e}}$ or $\mathdefault{[-]v}$.
+_MATH_POWER = re.compile(r"\$\\mathdefault\{(-?)(?:([0-9.e+]+)\\times)?([0-9.]+)\^\{(-?[0-9]+)\}\}\$")
+_MATH_PLAIN = re.compile(r"\$\\mathdefault\{(-?)([0-9.e+]+)\}\$")
+
+
+def plain_power(text: str) -> str:
+    """A tick label of matplotlib's log formatter (mathtext) as plain Unicode text.
+
+    ``$\mathdefault{10^{-9}}$`` is ``10⁻⁹``, ``$\mathdefault{2\times10^{3}}$``
+    is ``2×10³``, ``$\mathdefault{-1}$`` is ``−1`` (the minus sign of
+    matplotlib's other tick labels); any other text is returned as it is.
+    DejaVu Sans draws the superscript digits, and plain text needs no
+    mathtext parse at each draw.
+    """
+    m = _MATH_POWER.fullmatch(text)
+    if m is not None:
+        sign, coeff, base, exponent = m.groups()
+        return ("−" if sign else "") + (f"{coeff}×" if coeff else "") + base + exponent.translate(_SUPERSCRIPT)
+    m = _MATH_PLAIN.fullmatch(text)
+    if m is not None:
+        return ("−" if m[1] else "") + m[2]
+    return text
+
+
+@functools.cache
+def _plain_log_formatter():
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class PlainLogFormatter(LogFormatterSciNotation):
+        """The labels of :class:`~matplotlib.ticker.LogFormatterSciNotation` as plain text (:func:`plain_power`)."""
+
+        def __call__(self, x, pos=None):
+            return plain_power(super().__call__(x, pos))
+
+    return PlainLogFormatter
+
+
+def plain_log_labels(ax) -> None:
+    """Label the log axes of ``ax`` as matplotlib does, in plain Unicode text (10⁻⁹) instead of mathtext.
+
+    The same ticks get the same labels (matplotlib's choice of which to
+    label is kept); only the text's source differs.  A third of the draw of
+    a log axis was the mathtext parse of its labels (measured).  Axes that
+    are not logarithmic, or whose formatters were set by the caller, are
+    left alone.
+    """
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    cls = _plain_log_formatter()
+    for axis in (ax.xaxis, ax.yaxis):
+        if axis.get_scale() != "log":
+            continue
+        base = axis.get_transform().base
+        for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                         (axis.get_minor_formatter, axis.set_minor_formatter)):
+            old = get()
+            if type(old) is LogFormatterSciNotation:
+                put(cls(base, labelOnlyBase=old.labelOnlyBase, minor_thresholds=old.minor_thresholds,
+                        linthresh=old._linthresh))
 
 
 def _plot(ax, x, y, *args, **kw):
@@ -268,6 +332,7 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
         sub.set_ylabel("|H|/max  [–]", fontsize=7)
         sub.tick_params(labelsize=6.5)
         sub.grid(alpha=0.3)
+    plain_log_labels(ax)
     return ax.figure
 
 
@@ -326,6 +391,7 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
         ax.set_yscale("log")
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3, which="both")
+    plain_log_labels(ax)
     return ax.figure
 
 
@@ -537,6 +603,7 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
     ax.legend(fontsize=8, loc="upper right")
     ax.grid(alpha=0.3, which="both")
     span = "" if t_shown is None else f"; signals for t ≤ {t_shown:.3g} s, envelopes over the whole record"
+    plain_log_labels(ax)
     fig.suptitle(f"Simulation at {trace.label}{span}", fontsize=10, y=1 - 0.12 / fig.get_figheight(), va="top")
     return fig
 
@@ -649,6 +716,7 @@ def pole_map_plot(poles, ax=None, *, highlight: int | None = None):
         ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
+    plain_log_labels(ax)
     return ax.figure
 
 
@@ -702,4 +770,5 @@ def convergence_plot(n_elements, omega, omega_exact, ax=None, *, expected_rate: 
     _title(ax, "Finite-element convergence")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
+    plain_log_labels(ax)
     return ax.figure

@@ -1,0 +1,64 @@
+"""Log-axis tick labels as plain Unicode text (10⁻⁹) in place of matplotlib's mathtext."""
+
+import io
+
+import pytest
+from matplotlib.figure import Figure
+from matplotlib.ticker import FixedFormatter, ScalarFormatter
+
+from febeam.viz.figures import plain_log_labels, plain_power
+
+
+@pytest.mark.parametrize("math, plain", [
+    (r"$\mathdefault{10^{-9}}$", "10⁻⁹"),
+    (r"$\mathdefault{10^{0}}$", "10⁰"),
+    (r"$\mathdefault{10^{12}}$", "10¹²"),
+    (r"$\mathdefault{10^{-10}}$", "10⁻¹⁰"),
+    (r"$\mathdefault{2\times10^{3}}$", "2×10³"),
+    (r"$\mathdefault{2.5\times10^{-1}}$", "2.5×10⁻¹"),
+    (r"$\mathdefault{-10^{-2}}$", "−10⁻²"),
+    (r"$\mathdefault{2^{5}}$", "2⁵"),
+    (r"$\mathdefault{0}$", "0"),
+    (r"$\mathdefault{-1}$", "−1"),
+    (r"$\mathdefault{0.01}$", "0.01"),
+])
+def test_plain_power_of_matplotlibs_labels(math, plain):
+    assert plain_power(math) == plain
+
+
+@pytest.mark.parametrize("text", ["", "10", "$x^{2}$", r"$\mathdefault{10^{-9}}$ m", r"$10^{3}$"])
+def test_plain_power_leaves_other_text_alone(text):
+    assert plain_power(text) == text
+
+
+def _shown_labels(ax, lim, minor=False):
+    ax.figure.savefig(io.BytesIO(), format="rgba")  # a draw sets the formatter's locations
+    locs = ax.get_yticks(minor=minor)
+    labels = [t.get_text() for t in ax.get_yticklabels(minor=minor)]
+    return [s for v, s in zip(locs, labels) if lim[0] <= v <= lim[1] and s]
+
+
+@pytest.mark.parametrize("lim, major, minor", [
+    ((1e-9, 1e-3), ["10⁻⁹", "10⁻⁸", "10⁻⁷", "10⁻⁶", "10⁻⁵", "10⁻⁴", "10⁻³"], []),
+    # under 0.4 decades matplotlib labels every minor tick (LogFormatter's minor_thresholds)
+    ((15.0, 45.0), [], ["2×10¹", "3×10¹", "4×10¹"]),
+])
+def test_log_axis_labels_its_ticks_in_plain_text(lim, major, minor):
+    fig = Figure()
+    ax = fig.add_subplot()
+    ax.set_yscale("log")
+    ax.set_ylim(*lim)
+    plain_log_labels(ax)
+    assert _shown_labels(ax, lim) == major
+    assert _shown_labels(ax, lim, minor=True) == minor
+
+
+def test_linear_axes_and_callers_formatters_are_left_alone():
+    fig = Figure()
+    ax = fig.add_subplot()
+    ax.set_yscale("log")
+    fixed = FixedFormatter(["a", "b"])
+    ax.yaxis.set_major_formatter(fixed)
+    plain_log_labels(ax)
+    assert ax.yaxis.get_major_formatter() is fixed
+    assert isinstance(ax.xaxis.get_major_formatter(), ScalarFormatter)
