@@ -29,7 +29,7 @@ def design_plot(mode_design, axes=None):
         against time [s] on a log scale, the noise rms, the fitted decay and
         the usable record T_u.
     """
-    from .figures import fixed_figure, plain_log_labels
+    from .figures import fixed_figure, finish_axes
 
     m = mode_design
     if axes is None:
@@ -77,7 +77,7 @@ def design_plot(mode_design, axes=None):
     ax_e.set_ylabel(f"{m.response_quantity} [{m.response_unit}]")
     ax_e.set_title("response against the noise floor", y=1.0)
     ax_e.legend(fontsize=7)
-    plain_log_labels(ax_q)
-    plain_log_labels(ax_e)
+    finish_axes(ax_q)
+    finish_axes(ax_e)
     return fig
 

@@ -147,6 +147,74 @@ def plain_log_labels(ax) -> None:
                         linthresh=old._linthresh))
 
 
+@functools.cache
+def _in_view_locator():
+    from matplotlib.ticker import Locator
+
+    class InViewLocator(Locator):
+        """Another locator's ticks inside the view interval only (matplotlib draws no others, but makes an
+        object of five artists for every location a locator returns: 2 of 8 on a linear axis are outside)."""
+
+        def __init__(self, inner):
+            self.inner = inner
+
+        def set_axis(self, axis):
+            super().set_axis(axis)
+            self.inner.set_axis(axis)
+
+        def __call__(self):
+            locs = np.asarray(self.inner(), dtype=float)
+            if self.axis is None or locs.size == 0:
+                return locs
+            # the test of Axis._update_ticks, in the scale's coordinates, with a wider tolerance: a tick it
+            # draws is never dropped here
+            ends = np.sort(self.axis.get_transform().transform(np.asarray(self.axis.get_view_interval(), float)))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                at = self.axis.get_transform().transform(locs)
+            tol = 1e-6 * (ends[1] - ends[0]) if np.isfinite(ends).all() else 0.0
+            keep = ~((at < ends[0] - tol) | (at > ends[1] + tol))  # nan (a masked location) is kept
+            return locs[keep]
+
+        def tick_values(self, vmin, vmax):
+            return self.inner.tick_values(vmin, vmax)
+
+        def view_limits(self, vmin, vmax):
+            return self.inner.view_limits(vmin, vmax)
+
+        def nonsingular(self, v0, v1):
+            return self.inner.nonsingular(v0, v1)
+
+        def set_params(self, **kwargs):
+            self.inner.set_params(**kwargs)
+
+    return InViewLocator
+
+
+def ticks_in_view(ax) -> None:
+    """Give the axes of ``ax`` only the tick locations inside their view: the same ticks are drawn.
+
+    matplotlib builds a tick (its marks, grid line and labels) for every
+    location its locator returns and then draws those in the view; building
+    them is a third of drawing a figure (measured), and MaxNLocator returns
+    one location beyond each end.  Call it after the scales are set.
+    """
+    from matplotlib.ticker import NullLocator
+
+    cls = _in_view_locator()
+    for axis in (ax.xaxis, ax.yaxis):
+        for get, put in ((axis.get_major_locator, axis.set_major_locator),
+                         (axis.get_minor_locator, axis.set_minor_locator)):
+            old = get()
+            if not isinstance(old, (NullLocator, cls)):  # shared axes share their locators: wrapped once
+                put(cls(old))
+
+
+def finish_axes(ax) -> None:
+    """The last step of every figure on each of its Axes: :func:`plain_log_labels`, then :func:`ticks_in_view`."""
+    plain_log_labels(ax)
+    ticks_in_view(ax)
+
+
 def _plot(ax, x, y, *args, **kw):
     """``ax.plot(x, y, ...)`` of a line reduced to its per-column extremes when it has many more samples than
     the Axes has columns at :data:`LINE_RESOLUTION` (the drawing is the same; the Agg time is not)."""
@@ -332,7 +400,8 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
         sub.set_ylabel("|H|/max  [–]", fontsize=7)
         sub.tick_params(labelsize=6.5)
         sub.grid(alpha=0.3)
-    plain_log_labels(ax)
+        finish_axes(sub)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -391,7 +460,7 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
         ax.set_yscale("log")
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3, which="both")
-    plain_log_labels(ax)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -431,6 +500,7 @@ def qeff_record_length_plot(record_length, q_eff, ax=None, *, omega_i: float | N
     _title(ax, "Q_eff at the optimal decay exponent grows with T")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -534,6 +604,7 @@ def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_the
         ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5, wrap=True,
                 bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
     ax.grid(alpha=0.3)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -603,7 +674,8 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
     ax.legend(fontsize=8, loc="upper right")
     ax.grid(alpha=0.3, which="both")
     span = "" if t_shown is None else f"; signals for t ≤ {t_shown:.3g} s, envelopes over the whole record"
-    plain_log_labels(ax)
+    for a in axs:
+        finish_axes(a)
     fig.suptitle(f"Simulation at {trace.label}{span}", fontsize=10, y=1 - 0.12 / fig.get_figheight(), va="top")
     return fig
 
@@ -675,6 +747,7 @@ def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = No
                  "mass-normalised shapes: modes.vtu mode_j_mass_normalised)", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=_below(ax, 36), ncol=ncol)
     ax.grid(alpha=0.3)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -716,7 +789,7 @@ def pole_map_plot(poles, ax=None, *, highlight: int | None = None):
         ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
-    plain_log_labels(ax)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -770,5 +843,5 @@ def convergence_plot(n_elements, omega, omega_exact, ax=None, *, expected_rate: 
     _title(ax, "Finite-element convergence")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
-    plain_log_labels(ax)
+    finish_axes(ax)
     return ax.figure

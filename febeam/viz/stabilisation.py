@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .figures import _axes, plain_log_labels
+from .figures import _axes, finish_axes
 
 
 def stabilisation_plot(stab, ax=None, *, omega=None, H=None, chosen=None):
@@ -44,6 +44,7 @@ def stabilisation_plot(stab, ax=None, *, omega=None, H=None, chosen=None):
         twin = ax.twinx()
         twin.semilogy(w[keep], np.abs(np.asarray(H))[keep], color="C1", lw=0.8)
         twin.set_ylabel("|H|")
-        plain_log_labels(twin)
+        finish_axes(twin)
     ax.legend(loc="upper left", fontsize="small")
+    finish_axes(ax)
     return ax.figure

@@ -1,12 +1,13 @@
-"""Log-axis tick labels as plain Unicode text (10⁻⁹) in place of matplotlib's mathtext."""
+"""Tick work of the figures: log-axis labels as plain Unicode text (10⁻⁹) and tick locations in view only."""
 
 import io
 
+import numpy as np
 import pytest
 from matplotlib.figure import Figure
 from matplotlib.ticker import FixedFormatter, ScalarFormatter
 
-from febeam.viz.figures import plain_log_labels, plain_power
+from febeam.viz.figures import plain_log_labels, plain_power, ticks_in_view
 
 
 @pytest.mark.parametrize("math, plain", [
@@ -62,3 +63,50 @@ def test_linear_axes_and_callers_formatters_are_left_alone():
     plain_log_labels(ax)
     assert ax.yaxis.get_major_formatter() is fixed
     assert isinstance(ax.xaxis.get_major_formatter(), ScalarFormatter)
+
+
+def _two_panels(yscale, invert):
+    fig = Figure(figsize=(4, 3))
+    top, low = fig.subplots(2, 1, sharex=True)
+    x = np.linspace(0.3, 17.0, 200)
+    top.plot(x, np.exp(-x / 4) + 1e-6)
+    low.plot(x, np.sin(x) + 1.5)
+    for ax in (top, low):
+        ax.set_yscale(yscale)
+        ax.grid(alpha=0.3, which="both")
+    if invert:
+        low.invert_xaxis()
+    return fig
+
+
+def _pixels(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="rgba", dpi=80)
+    return np.frombuffer(buf.getvalue(), np.uint8)
+
+
+@pytest.mark.parametrize("yscale", ["linear", "log"])
+@pytest.mark.parametrize("invert", [False, True])
+def test_ticks_in_view_draw_the_same_picture_from_fewer_ticks(yscale, invert):
+    plain = _two_panels(yscale, invert)
+    lean = _two_panels(yscale, invert)
+    for ax in lean.axes:
+        ticks_in_view(ax)
+    np.testing.assert_array_equal(_pixels(lean), _pixels(plain))
+    for ax in lean.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            locs = np.concatenate([axis.get_majorticklocs(), axis.get_minorticklocs()])
+            assert np.all((locs >= lo - 1e-9 * (hi - lo)) & (locs <= hi + 1e-9 * (hi - lo)))
+    x_plain = plain.axes[0].xaxis.get_majorticklocs()
+    assert len(lean.axes[0].xaxis.get_majorticklocs()) < len(x_plain)  # MaxNLocator's two beyond the ends
+
+
+def test_ticks_in_view_wraps_a_shared_locator_once():
+    fig = _two_panels("linear", False)
+    for ax in fig.axes:
+        ticks_in_view(ax)
+    ticks_in_view(fig.axes[0])
+    loc = fig.axes[1].xaxis.get_major_locator()
+    assert loc is fig.axes[0].xaxis.get_major_locator()
+    assert not isinstance(loc.inner, type(loc))
