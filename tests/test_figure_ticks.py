@@ -7,6 +7,7 @@ import pytest
 from matplotlib.figure import Figure
 from matplotlib.ticker import FixedFormatter, ScalarFormatter
 
+from febeam.viz import figures
 from febeam.viz.figures import plain_log_labels, plain_power, ticks_in_view
 
 
@@ -110,3 +111,18 @@ def test_ticks_in_view_wraps_a_shared_locator_once():
     loc = fig.axes[1].xaxis.get_major_locator()
     assert loc is fig.axes[0].xaxis.get_major_locator()
     assert not isinstance(loc.inner, type(loc))
+
+
+@pytest.mark.parametrize("height, minor", [(1.5, 0), (8.0, 48)])
+def test_log_minor_ticks_only_where_a_decade_is_long_enough(height, minor):
+    # 10^-9 .. 10^-3: six decades; 2..9 x 10^k for k = -9 .. -4 are 48 minor ticks
+    fig = Figure(figsize=(4, height))
+    fig.subplots_adjust(bottom=0.1 / height, top=1 - 0.1 / height)  # axes 0.2 in shorter than the figure
+    ax = fig.add_subplot()
+    ax.set_yscale("log")
+    ax.set_ylim(1e-9, 1e-3)
+    ticks_in_view(ax)
+    fig.savefig(io.BytesIO(), format="rgba", dpi=72)
+    decade = (height - 0.2) / 6  # [in]
+    assert (decade >= figures.LOG_MINOR_MIN_DECADE) == (minor > 0)
+    assert len(ax.yaxis.get_minorticklocs()) == minor

@@ -147,16 +147,23 @@ def plain_log_labels(ax) -> None:
                         linthresh=old._linthresh))
 
 
+#: A log axis whose decades are shorter than this [in] gets no minor ticks: its eight minor grid lines per
+#: decade, under 1.6 mm apart, merge into grey bands (one tick costs about 1 ms to build and draw, measured).
+LOG_MINOR_MIN_DECADE = 0.5
+
+
 @functools.cache
 def _in_view_locator():
     from matplotlib.ticker import Locator
 
     class InViewLocator(Locator):
         """Another locator's ticks inside the view interval only (matplotlib draws no others, but makes an
-        object of five artists for every location a locator returns: 2 of 8 on a linear axis are outside)."""
+        object of five artists for every location a locator returns: 2 of 8 on a linear axis are outside);
+        none when ``min_decade`` [in] is given and a decade of the (log) axis is shorter."""
 
-        def __init__(self, inner):
+        def __init__(self, inner, min_decade=None):
             self.inner = inner
+            self.min_decade = min_decade
 
         def set_axis(self, axis):
             super().set_axis(axis)
@@ -171,9 +178,17 @@ def _in_view_locator():
             ends = np.sort(self.axis.get_transform().transform(np.asarray(self.axis.get_view_interval(), float)))
             with np.errstate(invalid="ignore", divide="ignore"):
                 at = self.axis.get_transform().transform(locs)
+            if self.min_decade is not None and self._decade_length(ends[1] - ends[0]) < self.min_decade:
+                return locs[:0]
             tol = 1e-6 * (ends[1] - ends[0]) if np.isfinite(ends).all() else 0.0
             keep = ~((at < ends[0] - tol) | (at > ends[1] + tol))  # nan (a masked location) is kept
             return locs[keep]
+
+        def _decade_length(self, decades: float) -> float:
+            """Length [in] of one decade (one unit of the log scale's coordinates) of the axis."""
+            axes = self.axis.axes
+            side = axes.bbox.width if self.axis.axis_name == "x" else axes.bbox.height
+            return side / axes.get_figure(root=True).dpi / decades if np.isfinite(decades) and decades > 0 else np.inf
 
         def tick_values(self, vmin, vmax):
             return self.inner.tick_values(vmin, vmax)
@@ -196,7 +211,9 @@ def ticks_in_view(ax) -> None:
     matplotlib builds a tick (its marks, grid line and labels) for every
     location its locator returns and then draws those in the view; building
     them is a third of drawing a figure (measured), and MaxNLocator returns
-    one location beyond each end.  Call it after the scales are set.
+    one location beyond each end.  A log axis also loses its minor ticks
+    where a decade is shorter than :data:`LOG_MINOR_MIN_DECADE` (checked at
+    each draw, on the limits and size then).  Call it after the scales are set.
     """
     from matplotlib.ticker import NullLocator
 
@@ -206,7 +223,8 @@ def ticks_in_view(ax) -> None:
                          (axis.get_minor_locator, axis.set_minor_locator)):
             old = get()
             if not isinstance(old, (NullLocator, cls)):  # shared axes share their locators: wrapped once
-                put(cls(old))
+                minor_log = get == axis.get_minor_locator and axis.get_scale() == "log"
+                put(cls(old, LOG_MINOR_MIN_DECADE if minor_log else None))
 
 
 def finish_axes(ax) -> None:
