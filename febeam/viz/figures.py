@@ -233,6 +233,28 @@ def finish_axes(ax) -> None:
     ticks_in_view(ax)
 
 
+def _wrap_if_needed(text, slack: float = 0.98):
+    """Let matplotlib wrap ``text`` at the figure's edge only if a line of it is too long to fit; return ``text``.
+
+    A wrapped Text measures its words again at each draw, line by growing
+    line (a fifth of the draw of ``envelope.png`` for a one-line note,
+    measured); a line that fits in ``slack`` of the room matplotlib's
+    wrapping allows it (to the figure's edge on the side away from the
+    alignment point) is left as it is, as matplotlib would leave it.
+    """
+    from matplotlib.textpath import text_to_path
+
+    fig = text.get_figure(root=True)
+    x = text.get_transform().transform(text.get_position())[0] / fig.dpi  # [in] from the figure's left edge
+    w = fig.get_figwidth()
+    room = {"left": w - x, "right": x}.get(text.get_horizontalalignment(), 2 * min(x, w - x))
+    prop = text.get_fontproperties()
+    longest = max(text_to_path.get_text_width_height_descent(line, prop, ismath=False)[0]
+                  for line in text.get_text().split("\n")) / 72.0  # [pt] -> [in]
+    text.set_wrap(longest > slack * room)
+    return text
+
+
 def _plot(ax, x, y, *args, **kw):
     """``ax.plot(x, y, ...)`` of a line reduced to its per-column extremes when it has many more samples than
     the Axes has columns at :data:`LINE_RESOLUTION` (the drawing is the same; the Agg time is not)."""
@@ -619,8 +641,8 @@ def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_the
     _title(ax, "Actual displacement and its envelope")
     ax.legend(fontsize=7.5, loc="upper right")
     if note:
-        ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5, wrap=True,
-                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
+        _wrap_if_needed(ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5,
+                                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9)))
     ax.grid(alpha=0.3)
     finish_axes(ax)
     return ax.figure
