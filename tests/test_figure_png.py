@@ -73,3 +73,12 @@ def test_save_figure_other_formats_go_through_matplotlib(tmp_path):
     fig.add_subplot().plot([0, 1])
     path = figures.save_figure(fig, tmp_path / "f.svg")
     assert path.read_text().lstrip().startswith("<?xml")
+
+
+def test_save_figure_crops_as_the_callers_rcparams_ask(tmp_path):
+    fig = Figure(figsize=(4.0, 3.0))
+    fig.add_subplot().plot([0, 1])
+    with mpl.rc_context({"savefig.bbox": "tight"}):
+        path = figures.save_figure(fig, tmp_path / "f.png")
+    w, h = Image.open(path).size
+    assert w < 4.0 * 150 and h < 3.0 * 150  # cropped to the drawn artists by matplotlib's writer

@@ -18,7 +18,10 @@ so that a save draws it once.  A line with many more samples than its Axes
 has columns at :data:`LINE_RESOLUTION` is drawn from the first, last, lowest
 and highest sample of each column
 (:func:`~febeam.viz.line_extremes.column_extremes`): the same picture, every
-extreme kept; ``get_lines()`` then holds those samples.
+extreme kept; ``get_lines()`` then holds those samples.  Each Axes is
+finished by :func:`finish_axes`: log tick labels as plain text (10⁻⁹, not
+mathtext), tick locations in the view only.  :func:`save_figure` draws
+unhinted glyphs and encodes the PNG itself (:func:`png_bytes`).
 """
 
 from __future__ import annotations
@@ -281,16 +284,19 @@ def save_figure(fig, path: str | os.PathLike, dpi: int = 150) -> Path:
     The figure is drawn with :data:`SAVE_RC`.  A PNG is encoded by
     :func:`png_bytes` (zlib level 1, every row filtered "Up"): a third of
     the time of matplotlib's writer (PIL, which tries five filters on each
-    row), for files of about the same size; the pixels are the same.
+    row), for files of about the same size; the pixels are the same.  Where
+    the caller's rcParams crop saved figures (``savefig.bbox``), matplotlib
+    writes the PNG, cropped, as before.
     """
     import matplotlib as mpl
 
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
     with mpl.rc_context(SAVE_RC):
-        if fmt != "png":
+        if fmt != "png" or mpl.rcParams["savefig.bbox"] is not None:
             with atomic_path(path) as tmp:
-                fig.savefig(tmp, dpi=dpi, format=fmt)
+                fig.savefig(tmp, dpi=dpi, format=fmt,
+                            **({"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}))
             return path
         rgba = figure_pixels(fig, dpi)
     return write_bytes(path, png_bytes(rgba, dpi=dpi, software=f"Matplotlib version{mpl.__version__}, "
