@@ -150,9 +150,10 @@ def plain_log_labels(ax) -> None:
                         linthresh=old._linthresh))
 
 
-#: A log axis whose decades are shorter than this [in] gets no minor ticks: its eight minor grid lines per
-#: decade, under 1.6 mm apart, merge into grey bands (one tick costs about 1 ms to build and draw, measured).
-LOG_MINOR_MIN_DECADE = 0.5
+#: A log axis whose decades are shorter than this [in] gets no minor ticks: its eight minor grid lines in
+#: under 10 mm merge into grey bands (the envelope panel of the response figures: 0.22 in a decade); one tick
+#: costs about 1 ms to build and draw (measured).
+LOG_MINOR_MIN_DECADE = 0.4
 
 
 @functools.cache
