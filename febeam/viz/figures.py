@@ -130,8 +130,9 @@ def plain_log_labels(ax) -> None:
     """Label the log axes of ``ax`` as matplotlib does, in plain Unicode text (10⁻⁹) instead of mathtext.
 
     The same ticks get the same labels (matplotlib's choice of which to
-    label is kept); only the text's source differs.  A third of the draw of
-    a log axis was the mathtext parse of its labels (measured).  Axes that
+    label is kept); only the text's source differs.  The mathtext parse of
+    the labels (pyparsing) was about 100 ms of the 460 ms of
+    ``response_omega_i_0.png`` of ``febeam run`` (measured).  Axes that
     are not logarithmic, or whose formatters were set by the caller, are
     left alone.
     """
@@ -214,7 +215,8 @@ def ticks_in_view(ax) -> None:
 
     matplotlib builds a tick (its marks, grid line and labels) for every
     location its locator returns and then draws those in the view; building
-    them is a third of drawing a figure (measured), and MaxNLocator returns
+    them is a seventh of the CPU of ``febeam run``'s figures (sampled), and
+    MaxNLocator returns
     one location beyond each end.  A log axis also loses its minor ticks
     where a decade is shorter than :data:`LOG_MINOR_MIN_DECADE` (checked at
     each draw, on the limits and size then).  Call it after the scales are set.
