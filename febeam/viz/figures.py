@@ -216,8 +216,7 @@ def ticks_in_view(ax) -> None:
     matplotlib builds a tick (its marks, grid line and labels) for every
     location its locator returns and then draws those in the view; building
     them is a seventh of the CPU of ``febeam run``'s figures (sampled), and
-    MaxNLocator returns
-    one location beyond each end.  A log axis also loses its minor ticks
+    MaxNLocator returns one location beyond each end.  A log axis also loses its minor ticks
     where a decade is shorter than :data:`LOG_MINOR_MIN_DECADE` (checked at
     each draw, on the limits and size then).  Call it after the scales are set.
     """
