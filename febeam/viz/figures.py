@@ -18,19 +18,24 @@ so that a save draws it once.  A line with many more samples than its Axes
 has columns at :data:`LINE_RESOLUTION` is drawn from the first, last, lowest
 and highest sample of each column
 (:func:`~febeam.viz.line_extremes.column_extremes`): the same picture, every
-extreme kept; ``get_lines()`` then holds those samples.
+extreme kept; ``get_lines()`` then holds those samples.  Each Axes is
+finished by :func:`finish_axes`: log tick labels as plain text (10⁻⁹, not
+mathtext), tick locations in the view only.  :func:`save_figure` draws
+unhinted glyphs and encodes the PNG itself (:func:`png_bytes`).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from ..io.atomic import atomic_path
+from ..io.atomic import atomic_path, write_bytes
 from ..errors import AnalysisError
 from ..model.system import LinearSystem
 from ..numerics.analytic import hilbert_envelope
@@ -83,6 +88,178 @@ def _below(ax, points: float):
     return ax.transAxes + ScaledTranslation(0.0, -points / 72.0, ax.figure.dpi_scale_trans)
 
 
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+#: A mathtext label of matplotlib's log formatter: $\mathdefault{[-][c\times]b^{e}}$ or $\mathdefault{[-]v}$.
+_MATH_POWER = re.compile(r"\$\\mathdefault\{(-?)(?:([0-9.e+]+)\\times)?([0-9.]+)\^\{(-?[0-9]+)\}\}\$")
+_MATH_PLAIN = re.compile(r"\$\\mathdefault\{(-?)([0-9.e+]+)\}\$")
+
+
+def plain_power(text: str) -> str:
+    """A tick label of matplotlib's log formatter (mathtext) as plain Unicode text.
+
+    ``$\mathdefault{10^{-9}}$`` is ``10⁻⁹``, ``$\mathdefault{2\times10^{3}}$``
+    is ``2×10³``, ``$\mathdefault{-1}$`` is ``−1`` (the minus sign of
+    matplotlib's other tick labels); any other text is returned as it is.
+    DejaVu Sans draws the superscript digits, and plain text needs no
+    mathtext parse at each draw.
+    """
+    m = _MATH_POWER.fullmatch(text)
+    if m is not None:
+        sign, coeff, base, exponent = m.groups()
+        return ("−" if sign else "") + (f"{coeff}×" if coeff else "") + base + exponent.translate(_SUPERSCRIPT)
+    m = _MATH_PLAIN.fullmatch(text)
+    if m is not None:
+        return ("−" if m[1] else "") + m[2]
+    return text
+
+
+@functools.cache
+def _plain_log_formatter():
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class PlainLogFormatter(LogFormatterSciNotation):
+        """The labels of :class:`~matplotlib.ticker.LogFormatterSciNotation` as plain text (:func:`plain_power`)."""
+
+        def __call__(self, x, pos=None):
+            return plain_power(super().__call__(x, pos))
+
+    return PlainLogFormatter
+
+
+def plain_log_labels(ax) -> None:
+    """Label the log axes of ``ax`` as matplotlib does, in plain Unicode text (10⁻⁹) instead of mathtext.
+
+    The same ticks get the same labels (matplotlib's choice of which to
+    label is kept); only the text's source differs.  The mathtext parse of
+    the labels (pyparsing) was about 100 ms of the 460 ms of
+    ``response_omega_i_0.png`` of ``febeam run`` (measured).  Axes that
+    are not logarithmic, or whose formatters were set by the caller, are
+    left alone.
+    """
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    cls = _plain_log_formatter()
+    for axis in (ax.xaxis, ax.yaxis):
+        if axis.get_scale() != "log":
+            continue
+        base = axis.get_transform().base
+        for get, put in ((axis.get_major_formatter, axis.set_major_formatter),
+                         (axis.get_minor_formatter, axis.set_minor_formatter)):
+            old = get()
+            if type(old) is LogFormatterSciNotation:
+                put(cls(base, labelOnlyBase=old.labelOnlyBase, minor_thresholds=old.minor_thresholds,
+                        linthresh=old._linthresh))
+
+
+#: A log axis whose decades are shorter than this [in] gets no minor ticks: its eight minor grid lines in
+#: under 10 mm merge into grey bands (the envelope panel of the response figures: 0.22 in a decade); one tick
+#: costs about 1 ms to build and draw (measured).
+LOG_MINOR_MIN_DECADE = 0.4
+
+
+@functools.cache
+def _in_view_locator():
+    from matplotlib.ticker import Locator
+
+    class InViewLocator(Locator):
+        """Another locator's ticks inside the view interval only (matplotlib draws no others, but makes an
+        object of five artists for every location a locator returns: 2 of 8 on a linear axis are outside);
+        none when ``min_decade`` [in] is given and a decade of the (log) axis is shorter."""
+
+        def __init__(self, inner, min_decade=None):
+            self.inner = inner
+            self.min_decade = min_decade
+
+        def set_axis(self, axis):
+            super().set_axis(axis)
+            self.inner.set_axis(axis)
+
+        def __call__(self):
+            locs = np.asarray(self.inner(), dtype=float)
+            if self.axis is None or locs.size == 0:
+                return locs
+            # the test of Axis._update_ticks, in the scale's coordinates, with a wider tolerance: a tick it
+            # draws is never dropped here
+            ends = np.sort(self.axis.get_transform().transform(np.asarray(self.axis.get_view_interval(), float)))
+            with np.errstate(invalid="ignore", divide="ignore"):
+                at = self.axis.get_transform().transform(locs)
+            if self.min_decade is not None and self._decade_length(ends[1] - ends[0]) < self.min_decade:
+                return locs[:0]
+            tol = 1e-6 * (ends[1] - ends[0]) if np.isfinite(ends).all() else 0.0
+            keep = ~((at < ends[0] - tol) | (at > ends[1] + tol))  # nan (a masked location) is kept
+            return locs[keep]
+
+        def _decade_length(self, decades: float) -> float:
+            """Length [in] of one decade (one unit of the log scale's coordinates) of the axis."""
+            axes = self.axis.axes
+            side = axes.bbox.width if self.axis.axis_name == "x" else axes.bbox.height
+            return side / axes.get_figure(root=True).dpi / decades if np.isfinite(decades) and decades > 0 else np.inf
+
+        def tick_values(self, vmin, vmax):
+            return self.inner.tick_values(vmin, vmax)
+
+        def view_limits(self, vmin, vmax):
+            return self.inner.view_limits(vmin, vmax)
+
+        def nonsingular(self, v0, v1):
+            return self.inner.nonsingular(v0, v1)
+
+        def set_params(self, **kwargs):
+            self.inner.set_params(**kwargs)
+
+    return InViewLocator
+
+
+def ticks_in_view(ax) -> None:
+    """Give the axes of ``ax`` only the tick locations inside their view: the same ticks are drawn.
+
+    matplotlib builds a tick (its marks, grid line and labels) for every
+    location its locator returns and then draws those in the view; building
+    them is a seventh of the CPU of ``febeam run``'s figures (sampled), and
+    MaxNLocator returns one location beyond each end.  A log axis also loses its minor ticks
+    where a decade is shorter than :data:`LOG_MINOR_MIN_DECADE` (checked at
+    each draw, on the limits and size then).  Call it after the scales are set.
+    """
+    from matplotlib.ticker import NullLocator
+
+    cls = _in_view_locator()
+    for axis in (ax.xaxis, ax.yaxis):
+        for get, put in ((axis.get_major_locator, axis.set_major_locator),
+                         (axis.get_minor_locator, axis.set_minor_locator)):
+            old = get()
+            if not isinstance(old, (NullLocator, cls)):  # shared axes share their locators: wrapped once
+                minor_log = get == axis.get_minor_locator and axis.get_scale() == "log"
+                put(cls(old, LOG_MINOR_MIN_DECADE if minor_log else None))
+
+
+def finish_axes(ax) -> None:
+    """The last step of every figure on each of its Axes: :func:`plain_log_labels`, then :func:`ticks_in_view`."""
+    plain_log_labels(ax)
+    ticks_in_view(ax)
+
+
+def _wrap_if_needed(text, slack: float = 0.98):
+    """Let matplotlib wrap ``text`` at the figure's edge only if a line of it is too long to fit; return ``text``.
+
+    A wrapped Text measures its words again at each draw, line by growing
+    line (a fifth of the draw of ``envelope.png`` for a one-line note,
+    measured); a line that fits in ``slack`` of the room matplotlib's
+    wrapping allows it (to the figure's edge on the side away from the
+    alignment point) is left as it is, as matplotlib would leave it.
+    """
+    from matplotlib.textpath import text_to_path
+
+    fig = text.get_figure(root=True)
+    x = text.get_transform().transform(text.get_position())[0] / fig.dpi  # [in] from the figure's left edge
+    w = fig.get_figwidth()
+    room = {"left": w - x, "right": x}.get(text.get_horizontalalignment(), 2 * min(x, w - x))
+    prop = text.get_fontproperties()
+    longest = max(text_to_path.get_text_width_height_descent(line, prop, ismath=False)[0]
+                  for line in text.get_text().split("\n")) / 72.0  # [pt] -> [in]
+    text.set_wrap(longest > slack * room)
+    return text
+
+
 def _plot(ax, x, y, *args, **kw):
     """``ax.plot(x, y, ...)`` of a line reduced to its per-column extremes when it has many more samples than
     the Axes has columns at :data:`LINE_RESOLUTION` (the drawing is the same; the Agg time is not)."""
@@ -97,18 +274,102 @@ def _plot(ax, x, y, *args, **kw):
     return ax.plot(x, y, *args, **kw)
 
 
+#: Settings of :func:`save_figure`'s draw, local to it (the caller's rcParams are left alone): glyphs drawn
+#: without hinting, which costs a fifth less of the draw (measured on the figures of ``febeam run``); at 150 dpi
+#: the text reads the same, a shade lighter.
+SAVE_RC = {"text.hinting": "no_hinting"}
+
+
 def save_figure(fig, path: str | os.PathLike, dpi: int = 150) -> Path:
     """Save ``fig`` atomically (temporary name, then rename); the suffix picks the format.
 
-    A PNG is compressed at zlib level 1: half the encoding time of the
-    default level 6 for files about 15 % larger (measured on the figures of
-    ``febeam run``); the pixels are the same.
+    The figure is drawn with :data:`SAVE_RC`.  A PNG is encoded by
+    :func:`png_bytes` (zlib level 1, every row filtered "Up"): a third of
+    the time of matplotlib's writer (PIL, which tries five filters on each
+    row), for files of about the same size; the pixels are the same.  Where
+    the caller's rcParams crop saved figures (``savefig.bbox``), matplotlib
+    writes the PNG, cropped, as before.
     """
+    import matplotlib as mpl
+
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format=fmt, **({"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}))
-    return path
+    with mpl.rc_context(SAVE_RC):
+        if fmt != "png" or mpl.rcParams["savefig.bbox"] is not None:
+            with atomic_path(path) as tmp:
+                fig.savefig(tmp, dpi=dpi, format=fmt,
+                            **({"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}))
+            return path
+        rgba = figure_pixels(fig, dpi)
+    return write_bytes(path, png_bytes(rgba, dpi=dpi, software=f"Matplotlib version{mpl.__version__}, "
+                                                                 "https://matplotlib.org/"))
+
+
+def figure_pixels(fig, dpi: float) -> np.ndarray:
+    """``fig`` drawn by Agg at ``dpi`` [1/in]: its pixels, shape (height, width, 4), uint8 RGBA, top row first."""
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=dpi, format="rgba")
+    data = np.frombuffer(buf.getbuffer(), dtype=np.uint8)
+    # Agg's canvas is the figure's size in pixels, truncated (RendererAgg takes int(width), int(height))
+    w, h = int(fig.get_figwidth() * dpi), int(fig.get_figheight() * dpi)
+    if data.size != 4 * w * h:
+        raise AnalysisError(f"the figure drew {data.size} bytes, not the {w} x {h} x 4 of its size at {dpi} dpi")
+    return data.reshape(h, w, 4)
+
+
+def png_bytes(rgba, *, dpi: float | None = None, software: str | None = None, level: int = 1) -> bytes:
+    """An image as PNG file contents: 8-bit RGBA, each row filtered "Up" (its difference to the row above).
+
+    Parameters
+    ----------
+    rgba : array_like of uint8, shape (height, width, 4)
+        Pixels, top row first.
+    dpi : float, optional
+        Resolution [1/in], written to the file (pHYs, in pixels per metre).
+    software : str, optional
+        The file's "Software" text.
+    level : int
+        zlib compression level, 0-9.
+
+    Returns
+    -------
+    bytes
+
+    Notes
+    -----
+    On figures (large white areas, horizontal and vertical lines) "Up" alone
+    compresses about as well as the per-row choice among the five PNG
+    filters, at a fraction of the time: the filtering is one vectorised
+    subtraction (modulo 256, as PNG defines it).
+    """
+    import struct
+    import zlib
+
+    a = np.asarray(rgba)
+    if a.dtype != np.uint8 or a.ndim != 3 or a.shape[2] != 4 or a.shape[0] < 1 or a.shape[1] < 1:
+        raise AnalysisError(f"rgba must be uint8 of shape (height, width, 4), got {a.dtype} {a.shape}")
+    if int(level) != level or not 0 <= level <= 9:
+        raise AnalysisError(f"level must be a whole number 0-9, got {level!r}")
+    h, w = a.shape[:2]
+    rows = a.reshape(h, 4 * w)
+    lines = np.empty((h, 4 * w + 1), dtype=np.uint8)
+    lines[:, 0] = 2  # filter type Up; the first row's "above" is zeros, so it is the row itself
+    lines[0, 1:] = rows[0]
+    np.subtract(rows[1:], rows[:-1], out=lines[1:, 1:])  # uint8: modulo 256
+
+    def chunk(kind: bytes, body: bytes) -> bytes:
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
+
+    parts = [b"\x89PNG\r\n\x1a\n", chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))]
+    if dpi is not None:
+        per_metre = round(dpi / 0.0254)
+        parts.append(chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)))
+    if software:
+        parts.append(chunk(b"tEXt", b"Software\0" + software.encode("latin-1", "replace")))
+    parts += [chunk(b"IDAT", zlib.compress(lines, level)), chunk(b"IEND", b"")]
+    return b"".join(parts)
 
 
 def _1d(name: str, v, n: int | None = None) -> np.ndarray:
@@ -187,6 +448,8 @@ def frf_plot(curves: Sequence[FrfCurve], ax=None, *, normalise: bool = True, ome
         sub.set_ylabel("|H|/max  [–]", fontsize=7)
         sub.tick_params(labelsize=6.5)
         sub.grid(alpha=0.3)
+        finish_axes(sub)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -245,6 +508,7 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
         ax.set_yscale("log")
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3, which="both")
+    finish_axes(ax)
     return ax.figure
 
 
@@ -284,6 +548,7 @@ def qeff_record_length_plot(record_length, q_eff, ax=None, *, omega_i: float | N
     _title(ax, "Q_eff at the optimal decay exponent grows with T")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -384,9 +649,10 @@ def envelope_plot(t, x, ax=None, *, x_max_theory: float | None = None, t_max_the
     _title(ax, "Actual displacement and its envelope")
     ax.legend(fontsize=7.5, loc="upper right")
     if note:
-        ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5, wrap=True,
-                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9))
+        _wrap_if_needed(ax.text(0.99, 0.02, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=7.5,
+                                bbox=dict(boxstyle="round", fc="white", ec="0.7", alpha=0.9)))
     ax.grid(alpha=0.3)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -456,6 +722,8 @@ def response_plot(trace: Trace, fig=None, *, load_label: str = "force", t_shown:
     ax.legend(fontsize=8, loc="upper right")
     ax.grid(alpha=0.3, which="both")
     span = "" if t_shown is None else f"; signals for t ≤ {t_shown:.3g} s, envelopes over the whole record"
+    for a in axs:
+        finish_axes(a)
     fig.suptitle(f"Simulation at {trace.label}{span}", fontsize=10, y=1 - 0.12 / fig.get_figheight(), va="top")
     return fig
 
@@ -527,6 +795,7 @@ def mode_shapes_plot(system: LinearSystem, modal, ax=None, *, n: int | None = No
                  "mass-normalised shapes: modes.vtu mode_j_mass_normalised)", fontsize=9)
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=_below(ax, 36), ncol=ncol)
     ax.grid(alpha=0.3)
+    finish_axes(ax)
     return ax.figure
 
 
@@ -568,6 +837,7 @@ def pole_map_plot(poles, ax=None, *, highlight: int | None = None):
         ax.set_yscale("log")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
+    finish_axes(ax)
     return ax.figure
 
 
@@ -621,4 +891,5 @@ def convergence_plot(n_elements, omega, omega_exact, ax=None, *, expected_rate: 
     _title(ax, "Finite-element convergence")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
+    finish_axes(ax)
     return ax.figure
