@@ -95,7 +95,7 @@ _MATH_PLAIN = re.compile(r"\$\\mathdefault\{(-?)([0-9.e+]+)\}\$")
 
 
 def plain_power(text: str) -> str:
-    """A tick label of matplotlib's log formatter (mathtext) as plain Unicode text.
+    r"""A tick label of matplotlib's log formatter (mathtext) as plain Unicode text.
 
     ``$\mathdefault{10^{-9}}$`` is ``10⁻⁹``, ``$\mathdefault{2\times10^{3}}$``
     is ``2×10³``, ``$\mathdefault{-1}$`` is ``−1`` (the minus sign of
