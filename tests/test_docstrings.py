@@ -198,3 +198,15 @@ def test_the_checks_catch_what_they_are_for():
     assert _unused_params(_ignores_b) == ["b"]
     assert _parameter_doc_problem(_ignores_b) == "undocumented ['b'], documented but not arguments ['d']"
     assert _unused_params(_abstract) == []
+
+
+def test_every_source_file_compiles_without_a_warning():
+    # an invalid escape in a docstring ('\m' of a mathtext example) warns on every compile, which users see
+    # whenever no bytecode is cached
+    import warnings
+    from pathlib import Path
+
+    for path in sorted(Path(febeam.__file__).parent.rglob("*.py")):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            compile(path.read_text(encoding="utf-8"), str(path), "exec")
