@@ -66,6 +66,20 @@ def usable_cores() -> int:
     return max(1, os.cpu_count() or 1)
 
 
+def can_fork() -> bool:
+    """Whether this process may fork a copy of itself to share its work: Linux (macOS's system
+    libraries, Accelerate BLAS among them, are not fork-safe), a single Python thread running (a fork
+    copies only the calling thread, so a lock another thread holds would stay held) and two usable
+    cores or more (else the copy only takes turns with this process)."""
+    import multiprocessing
+    import threading
+
+    if not sys.platform.startswith("linux"):
+        return False
+    return ("fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+            and usable_cores() >= 2)
+
+
 def idle_cores() -> int:
     """Cores not taken by other processes: usable cores minus (1-minute load average - 1), at least 1."""
     try:

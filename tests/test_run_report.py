@@ -58,7 +58,7 @@ def test_a_failure_in_the_forked_process_is_raised_here():
         run_report.run_figures(None, ".", processes=3)
 
 
-@pytest.mark.skipif(not run_report._can_fork(), reason="the figure process is forked on Linux only")
+@pytest.mark.skipif(not run_report.can_fork(), reason="the figure process is forked on Linux only")
 def test_meanwhile_runs_here_first_while_the_child_draws(tmp_path):
     # the caller's other work runs once, in this process (its pid), before the child's figures are collected
     import os
@@ -81,7 +81,7 @@ def test_meanwhile_runs_here_first_while_the_child_draws(tmp_path):
     assert events[0][1] - t0 < 0.4  # not after the child's half second
 
 
-@pytest.mark.skipif(not run_report._can_fork(), reason="the figure process is forked on Linux only")
+@pytest.mark.skipif(not run_report.can_fork(), reason="the figure process is forked on Linux only")
 def test_both_processes_draw_and_every_figure_is_drawn_once(tmp_path):
     # each writer leaves a file named after itself holding the pid that drew it: the two processes share the
     # list, each taking the next writer not taken, so with equal writers both draw and none is drawn twice

@@ -9,6 +9,12 @@ one XDMF time series per omega_i for ParaView, heavy data in the ``.h5`` beside 
 (default ``febeam-out/<model name>``).  Every file is written under a
 temporary name and renamed; an existing, non-empty folder is refused unless
 ``--force`` is given.
+
+On Linux with two cores or more, the figures are drawn by a process forked as
+the command starts, which loads the model and computes the run itself while
+this one does and writes the recording and the other files
+(:mod:`febeam.cli._figure_process`; a run too large to compute twice has its
+figures drawn after it).
 """
 
 from __future__ import annotations
@@ -130,23 +136,63 @@ def _summary(run, model, files: dict) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Run the model's experiment and write the output folder; return the exit code."""
-    from ..experiment.run import run_experiment
-
     if args.rerun is not None and not args.rerun.endswith(".rrd"):
         raise FebeamError(f"--rerun must end in .rrd, got {args.rerun!r}")
-    model = load(args)
-    folder = Path(args.out) if args.out else Path("febeam-out") / model.name
-    # created and locked now: a second run into it is refused; a failure removes what this run published
-    with output_folder(folder, force=args.force), published_or_none([args.rerun]):
-        return _run_into(args, model, folder, run_experiment)
+    kw = dict(omega_i=args.omega_i, duration=args.duration, dt=args.dt, n_modes=args.modes)
+    early = _figure_process(args, kw)  # forked before the model is loaded: it loads and computes it too
+    try:
+        from ..experiment.run import run_experiment
+
+        model = load(args)
+        folder = _folder(args, model)
+        # created and locked now: a second run into it is refused; a failure removes what this run published
+        with output_folder(folder, force=args.force), published_or_none([args.rerun]):
+            if early is not None:
+                early.go()
+            out = sys.stderr if args.json else sys.stdout
+            for line in model.report():
+                print(line, file=out)
+            result = run_experiment(model, **kw)
+            if early is not None and not early.accepted():
+                early = None  # a run too large to compute twice: its figures are drawn here, after it
+            return _written(args, model, folder, result, early, out)
+    except BaseException:
+        if early is not None:
+            early.stop()  # before the folder's clean-up: nothing writes into it afterwards
+        raise
 
 
-def _run_into(args: argparse.Namespace, model, folder: Path, run_experiment) -> int:
-    out = sys.stderr if args.json else sys.stdout
-    for line in model.report():
-        print(line, file=out)
-    result = run_experiment(model, omega_i=args.omega_i, duration=args.duration, dt=args.dt, n_modes=args.modes)
+def _folder(args: argparse.Namespace, model) -> Path:
+    return Path(args.out) if args.out else Path("febeam-out") / model.name
 
+
+def _figure_process(args: argparse.Namespace, kw: dict):
+    """The process that draws the figures while this one computes (:mod:`._figure_process`), or None:
+    no figures asked for, or no fork possible."""
+    from ..threads import can_fork
+
+    if args.no_figures or not can_fork():
+        return None
+    from ._figure_process import FigureProcess, worth_computing_twice
+
+    def prepare():
+        from ..experiment.run import run_experiment, run_size
+
+        model = load(args)
+        try:
+            n_samples, n_runs = run_size(model, omega_i=args.omega_i, duration=args.duration, dt=args.dt)
+        except FebeamError:  # the run refuses it, in the command's process, with its own message
+            return None
+        if not worth_computing_twice(model.system.n_dof, n_samples, n_runs):
+            return None
+        # the figures show no animation frames
+        return run_experiment(model, progress=False, animate=False, **kw), _folder(args, model)
+
+    return FigureProcess(prepare)
+
+
+def _written(args: argparse.Namespace, model, folder: Path, result, early, out) -> int:
+    """Print the run's tables, write its files (the figures in ``early``, when it draws them) and summary."""
     pol = result.poles
     rows = [(j + 1, result.modal.omega[j + result.modal.n_rigid], pol.zeta[j], pol.omega_r[j], pol.omega_i[j])
             for j in range(pol.n_modes)]
@@ -158,8 +204,7 @@ def _run_into(args: argparse.Namespace, model, folder: Path, run_experiment) -> 
     recording: dict[str, Path] = {}
 
     def write_recording() -> None:
-        """The Rerun recording: written in this process (Rerun runs threads of its own) while the figures
-        are drawn in another."""
+        """The Rerun recording: written in this process (Rerun runs threads of its own)."""
         if args.no_rerun:
             return
         from ..viz.run_report import record_run
@@ -171,7 +216,11 @@ def _run_into(args: argparse.Namespace, model, folder: Path, run_experiment) -> 
             print(f"note: {info.message}; the recording is in {info.path}", file=sys.stderr)
 
     writers = _file_writers(result, folder)
-    if not args.no_figures:
+    if early is not None:  # the figures are being drawn elsewhere: the other files here, meanwhile
+        write_recording()
+        done = {name: write() for name, write in writers.items()}
+        done = {**early.paths(), **done}
+    elif not args.no_figures:
         from ..viz.run_report import run_figures
 
         done = run_figures(result, folder, meanwhile=write_recording, also=writers)

@@ -594,6 +594,38 @@ def _simulate_one(system: LinearSystem, plan: _Plan, wi: float) -> tuple[Simulat
     return sim, notes
 
 
+def run_size(model, *, omega_i: Sequence[float] = (), duration: float | None = None,
+             dt: float | None = None) -> tuple[int, int]:
+    """How large :func:`run_experiment` with these arguments is, without running it.
+
+    Parameters
+    ----------
+    model, omega_i, duration, dt
+        As for :func:`run_experiment`.
+
+    Returns
+    -------
+    n_samples : int
+        Samples of the record.
+    n_runs : int
+        Most simulations it runs: omega_i = 0, the file's and the further decay exponents without
+        repeats, and omega_i* (which may equal one of them).
+
+    Raises
+    ------
+    AnalysisError
+        As :func:`run_experiment` for a model without an ``[experiment]`` table or a record it refuses.
+    """
+    exp = getattr(model, "experiment", None)
+    if exp is None:
+        raise AnalysisError(f"model {model.name!r} has no [experiment] table: nothing to run")
+    duration, dt = _record(exp, duration, dt)
+    given = [0.0, *exp.omega_i, *omega_i]  # as _omega_i_list takes them, omega_i* ("optimal") added once
+    numbers = {float(v) for v in given if isinstance(v, (int, float))}
+    named = {v for v in given if not isinstance(v, (int, float)) and v != "optimal"}
+    return len(time_grid(duration, dt)), len(numbers) + len(named) + 1
+
+
 def run_experiment(model, *, omega_i: Sequence[float] = (), duration: float | None = None,
                    dt: float | None = None, n_modes: int | None = None, animate: bool = True,
                    max_frames: int = 3000, frames_per_cycle: int = 16, progress: bool | None = None) -> RunResult:

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import AnalysisError
 from ..experiment.run import signal_kind
+from ..threads import can_fork
 from .figures import (envelope_plot, frf_plot, mode_shapes_plot, pole_map_plot, qeff_omega_i_plot,
                       response_plot, save_figure)
 from .rerun_log import FrfCurve, RecordingInfo, Trace, modes_summary, write_recording
@@ -177,7 +178,7 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
     if set(also) & set(writers):
         raise AnalysisError(f"also has the names of figures: {sorted(set(also) & set(writers))}")
     if processes is None:
-        processes = 2 if _can_fork() else 1
+        processes = 2 if can_fork() else 1
     if processes == 1:
         done = {name: write() for name, write in {**writers, **also}.items()}
         if meanwhile is not None:
@@ -195,17 +196,6 @@ def run_figures(run, folder: str | os.PathLike, *, processes: int | None = None,
 #: models/acrylic.toml``): the two processes take them in this order, so the last to finish waits for
 #: at most one of the cheap ones.
 COSTLIEST_FIRST = ("response_reference", "response", "qeff", "envelope", "frf", "modes", "poles")
-
-
-def _can_fork() -> bool:
-    import multiprocessing
-    import threading
-
-    if not sys.platform.startswith("linux"):  # macOS: system libraries (Accelerate BLAS) are not fork-safe
-        return False
-    # a fork copies only the calling thread: with other threads running, a lock one of them holds stays held
-    return ("fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
-            and len(os.sched_getaffinity(0)) >= 2)
 
 
 def _written_in_fork(writers: dict[str, Callable[[], Path]],

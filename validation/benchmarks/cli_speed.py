@@ -7,14 +7,15 @@ load average of the machine, which the numbers depend on, and the ratio of each 
 (``run``: 2 s; ``poles``, ``modes`` and ``sweep``: 0.5 s).  ``--baseline DIR`` points at another checkout of
 febeam (an older commit, say, from ``git archive``): its runs alternate with this checkout's, so that
 both see the same load, and the ratio is printed.  A fresh interpreter per run: nothing is warm but
-the operating system's file cache.
+the operating system's file cache and febeam's bytecode, compiled first (as after any first run).
 
 Then ``febeam run`` is timed by phase (unless ``--no-phases``): the same command in a fresh
 interpreter whose functions are wrapped with timers as their modules are imported, each phase's own
 time (a phase inside another is not counted twice): ``imports`` (the command's modules up to the
 start of the work), ``model`` (loading and calibrating the model file), ``solve`` (modes, poles, the
 plan), ``simulations`` (the transient runs and their FRFs), ``figures`` (the PNGs, matplotlib's
-import included), ``sweep`` (the closed-form sweep of the Q_eff figure), ``rrd``, ``xdmf``, ``vtu``,
+import included, where this process draws them; where a process forked as the command starts draws
+them while this one computes the run and writes the other files, the time this one waits for it), ``sweep`` (the closed-form sweep of the Q_eff figure), ``rrd``, ``xdmf``, ``vtu``,
 ``npz``, and ``rest`` (the wall time outside them: the interpreter's start and end, the summary,
 printing).  Medians of N further runs (``--quick``: one).  A library imported lazily counts in the
 phase that first needs it.
@@ -48,6 +49,8 @@ PHASES = {
     "febeam.viz.run_report": [(None, "figures"), ("run_figures", "figures"), ("qeff_curve", "sweep"),
                               ("record_run", "rrd")],
     "febeam.viz.export": [("write_nodal_deflection_xdmf", "xdmf"), ("write_modes_vtu", "vtu")],
+    # the figures drawn by the process forked as the command starts: waiting for it
+    "febeam.cli._figure_process": [("FigureProcess.accepted", "figures"), ("FigureProcess.paths", "figures")],
 }
 PHASE_ORDER = ("imports", "model", "solve", "simulations", "figures", "sweep", "rrd", "xdmf", "vtu", "npz", "rest")
 
@@ -65,6 +68,16 @@ def commands(out: str) -> dict[str, list[str]]:
 
 def _env(root: Path) -> dict:
     return dict(os.environ, PYTHONPATH=str(root), MPLBACKEND="Agg", FEBEAM_PROGRESS="0")
+
+
+def _compile(root: Path) -> None:
+    """Compile the checkout's bytecode, as pip does at install and Python on a first run, so that no timed
+    run compiles febeam (with PYTHONDONTWRITEBYTECODE set, each would: ~0.1 s)."""
+    import compileall
+
+    if not compileall.compile_dir(str(root / "febeam"), quiet=1):
+        raise SystemExit(f"febeam in {root} does not compile")
+    print(f"bytecode of {root / 'febeam'} compiled before timing")
 
 
 def time_command(root: Path, argv: list[str], repeats: int) -> list[float]:
@@ -131,8 +144,12 @@ class _Instrument(importlib.abc.MetaPathFinder):
             else:
                 run_module(module)
             for attr, phase in PHASES[name]:
-                if attr is not None and callable(getattr(module, attr, None)):
-                    setattr(module, attr, _timed(clock, phase, getattr(module, attr)))
+                if attr is None:
+                    continue
+                *owner, leaf = attr.split(".")  # "Class.method" or "function"
+                holder = getattr(module, owner[0], None) if owner else module
+                if callable(getattr(holder, leaf, None)):
+                    setattr(holder, leaf, _timed(clock, phase, getattr(holder, leaf)))
 
         spec.loader.exec_module = exec_module
         return spec
@@ -206,6 +223,8 @@ def main(argv=None) -> int:
     a = p.parse_args(argv)
     repeats = a.repeats or (2 if a.quick else 5)
     roots = {"this": a.root} if a.baseline is None else {"baseline": a.baseline, "this": a.root}
+    for root in roots.values():
+        _compile(root)
     print(f"median wall time of {repeats} fresh runs each; {', '.join(f'{k} = {v}' for k, v in roots.items())}")
     print(f"{'command':<8} {'checkout':<9} {'median [s]':>10} {'min [s]':>8} {'target [s]':>10} {'/ target':>8}  "
           "load average before / after")
