@@ -4,7 +4,8 @@ The records (one per .csv/.npz file, or the force/response pairs of a UFF58
 file) share one time grid, each starting with its burst at t = 0.  Each is
 multiplied by ``e^{omega_i t}`` (the target signals z, f), and the averaged
 estimator (:func:`febeam.frequency.estimators.frf_estimate`) replaces the
-single-record ratio Z / F.
+single-record ratio Z / F.  ``--gate`` and ``--stop`` gate and cut every record alike, before the
+transform (:func:`febeam.cli._time_records.usable_span`).
 """
 
 from __future__ import annotations
@@ -18,8 +19,9 @@ from ..frequency import qeff as _qeff
 from ..frequency import spectral
 from ..frequency.estimators import frf_estimate
 from ._common import print_json
-from ._time_records import read_time_records, stack
-from .qeff import band_pass_arg, check_points, check_window, checked_load, excited_band, result_line
+from ._time_records import read_time_records, stack, usable_span
+from .qeff import (band_pass_arg, check_points, check_window, checked_load, excited_band, result_line, span_dict,
+                   span_text)
 
 
 def run_records(args: argparse.Namespace) -> int:
@@ -37,6 +39,8 @@ def run_records(args: argparse.Namespace) -> int:
             raise AnalysisError("give --omega-i: the records state " + (
                 f"different omega_i {sorted(stated)}" if stated else "no omega_i (UFF files carry none)"))
         omega_i = stated.pop()
+    span = usable_span(t, loads, responses, args.gate, args.stop)
+    t, responses, loads = span.apply(t, responses, forces=(loads,))
     check_points(args.points, t.size)
     check_window(args.omega, t)
     if args.band_pass is not None:  # each record on x and F, before the transform
@@ -54,9 +58,9 @@ def run_records(args: argparse.Namespace) -> int:
     coherence = float(np.min(est.coherence))
     if args.json:
         print_json({"files": list(args.file), "records": est.n_records, "estimator": est.estimator,
-                    "omega_i": omega_i, "min_coherence": coherence, **res.as_dict()})
+                    "omega_i": omega_i, "min_coherence": coherence, **span_dict(span), **res.as_dict()})
         return 0
     print(f"{est.n_records} records ({', '.join(args.file)}), {est.estimator}, omega_i = {omega_i:g} rad/s, "
-          f"record {est.record_length:g} s, window {lo:.6g}..{hi:.6g} rad/s, min coherence {coherence:.3g}")
+          f"record {est.record_length:g} s{span_text(span)}, window {lo:.6g}..{hi:.6g} rad/s, min coherence {coherence:.3g}")
     print(result_line(res))
     return 0

@@ -10,6 +10,13 @@ spectrum is refused, and a Q_eff at the record's bound (``omega_p T / 5.566``) i
 unresolved.  ``--band-pass`` isolates the target mode when a lower mode grows in z
 (:func:`febeam.frequency.qeff.band_passed`).
 
+``--gate`` and ``--stop`` process a measured record as ``febeam design`` does (the "best" preset,
+:func:`febeam.measurement.best_processing`): the load zeroed after the burst, where the drive is 0
+and the force sensor records noise that ``e^(omega_i t)`` amplifies, and the record cut at its usable
+length T_u (:func:`febeam.measurement.usable_record`), past which the response is below its noise
+floor.  Both apply to the recorded signals, before ``--band-pass`` and the transform
+(:func:`febeam.cli._time_records.usable_span`).
+
 A velocity channel gives the same Q_eff as displacement (the two FRFs differ by the factor
 ``|i omega - omega_i|``, nearly constant across a peak) and is the better choice: a displacement
 integrated from velocity keeps an offset that ``e^(omega_i t)`` amplifies without bound at
@@ -30,7 +37,7 @@ from ..frequency import spectral
 from ..errors import AnalysisError
 from ..io.records import TARGET_PREFIX, read_record
 from ._common import add_json_arg, print_json
-from ._time_records import is_uff, response_channel
+from ._time_records import Span, is_uff, response_channel, usable_span
 
 #: Memory of the chirp-z transforms per frequency point (complex FFT buffers of two signals) [bytes].
 CZT_BYTES_PER_POINT = 128
@@ -65,6 +72,19 @@ def _positive_arg(text: str) -> float:
     v = _finite_arg(text)
     if not v > 0:
         raise argparse.ArgumentTypeError(f"must be a number > 0 [rad/s], got {text!r}")
+    return v
+
+
+def _seconds_or_auto(text: str) -> float | str:
+    """argparse type of ``--gate`` and ``--stop``: ``auto`` or a finite time >= 0 [s]."""
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        v = float(text)
+    except ValueError:
+        v = float("nan")
+    if not (np.isfinite(v) and v >= 0):
+        raise argparse.ArgumentTypeError(f"must be a time >= 0 [s] after the trigger, or 'auto', got {text!r}")
     return v
 
 
@@ -115,6 +135,19 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mode-omega", type=_positive_arg, metavar="OMEGA",
                         help="frequency of the mode to measure [rad/s]: the resonance nearest it (within 10%%) "
                         "instead of the dominant one")
+    parser.add_argument("--gate", type=_seconds_or_auto, metavar="SECONDS|auto",
+                        help="set the recorded load to 0 after this time [s] from the trigger, the end of the burst: "
+                        "after it the force sensor records only noise, which e^(omega_i t) amplifies (the paper's "
+                        "drive is 0 there; febeam.measurement.processing.GateForce). 'auto': the last load sample "
+                        "above 6 x the load's noise rms (measured before the trigger, t < 0, else over the record's "
+                        "last tenth). Allowed: from that end of the burst to the record's end")
+    parser.add_argument("--stop", type=_seconds_or_auto, metavar="SECONDS|auto",
+                        help="cut the record at this time [s] from the trigger, the usable record T_u: past it the "
+                        "response is below its noise floor and T^-1 adds only amplified noise "
+                        "(febeam.measurement.processing.Truncate). 'auto': T_u as `febeam design` computes it "
+                        "(febeam.measurement.usable_record), from the response's noise rms before the trigger "
+                        "(needs pre-trigger samples, t < 0) and its free decay after the burst; capped at the "
+                        "record's end. Allowed: after the end of the burst (see --gate) up to the record's end")
     parser.add_argument("--points", type=int, default=4001, help="frequencies in the window (default 4001)")
     parser.add_argument("--method", choices=("half-power", "parametric"), default="half-power")
     parser.add_argument("--window", default=None, help="only 'rectangular' (the default): a taper on both signals "
@@ -153,16 +186,23 @@ def _run_record(args: argparse.Namespace, rec) -> int:
             "use `febeam sweep MODEL` (one record per omega0) or record a burst (`febeam simulate --signal burst`)"
         )
     t, load, resp = rec.t, cols[args.load], cols[args.response]
-    recorded = load
     # The target signals e^(omega_i t) F and e^(omega_i t) x, when the record holds them (febeam run), are
     # exact where the physical ones underflowed: use them, with no further transform.
     targets = (TARGET_PREFIX + args.load, TARGET_PREFIX + args.response)
+    target_cols = [cols[k] for k in targets] if all(k in cols for k in targets) else []
+    span = usable_span(t, load[None, :], resp[None, :], args.gate, args.stop)
+    if target_cols:
+        t, resp, target_resp, load, target_load = span.apply(t, resp, target_cols[1], forces=(load, target_cols[0]))
+        target_cols = [target_load, target_resp]
+    else:
+        t, resp, load = span.apply(t, resp, forces=(load,))
+    recorded = load
     transform = omega_i
     if args.band_pass is not None:  # on x and F, where the lower modes decay; then the transform
         t, load, resp = band_pass_arg(t, load, resp, args.band_pass, omega_i)
         recorded = load
-    elif all(k in cols for k in targets):
-        load, resp, transform = cols[targets[0]], cols[targets[1]], 0.0
+    elif target_cols:
+        (load, resp), transform = target_cols, 0.0
     excited = excited_band(t, recorded, load, transform, args.file)  # refuses a single tone, window or not
     lo, hi = args.omega if args.omega is not None else excited
     omega = np.linspace(lo, hi, args.points)
@@ -180,13 +220,33 @@ def _run_record(args: argparse.Namespace, rec) -> int:
                                   "mode with --band-pass LOW:HIGH around it") from None
     if args.json:
         print_json({"file": str(args.file), "response": args.response, "omega_i": omega_i,
-                    "window": [lo, hi], "search": None if search is None else list(search), **res.as_dict()})
+                    "window": [lo, hi], "search": None if search is None else list(search), **span_dict(span),
+                    **res.as_dict()})
         return 0
     found = "" if search is None else f", resonance {search[0]:.6g}..{search[1]:.6g} rad/s"
-    print(f"{args.file}: response {args.response!r}, omega_i = {omega_i:g} rad/s, record {frf.record_length:g} s, "
-          f"window {lo:.6g}..{hi:.6g} rad/s{found}")
+    print(f"{args.file}: response {args.response!r}, omega_i = {omega_i:g} rad/s, record {frf.record_length:g} s"
+          f"{span_text(span)}, window {lo:.6g}..{hi:.6g} rad/s{found}")
     print(result_line(res))
     return 0
+
+
+def span_dict(span: Span) -> dict:
+    """The ``--gate`` and ``--stop`` applied, for ``--json``: ``gate``, ``stop`` [s] (null: none), and
+    ``usable_record`` (T_u [s] of ``--stop auto``) when measured."""
+    out = {"gate": span.gate, "stop": span.stop}
+    if span.usable_record is not None:
+        out["usable_record"] = span.usable_record
+    return out
+
+
+def span_text(span: Span) -> str:
+    """The ``--gate`` and ``--stop`` applied, for the summary line ("" when neither)."""
+    text = "" if span.gate is None else f", load gated after {span.gate:.6g} s"
+    if span.stop is not None:
+        text += f", cut at {span.stop:.6g} s"
+        if span.usable_record is not None:
+            text += f" (T_u = {span.usable_record:.6g} s)"
+    return text
 
 
 LATE_LOAD_GROWTH = 2.0  # rms of the target load over the last tenth / over the first half above it: amplified noise

@@ -204,10 +204,26 @@ class GateForce:
         """Name of the step in :attr:`Processed.steps`."""
         return f"gate force after {self.after:.6g} s"
 
+    def gated(self, t, force) -> np.ndarray:
+        """``force`` with its samples at ``t > after`` set to 0.
+
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Sample times [s].
+        force : array_like, shape (n,)
+            Force samples [N] (or its target signal: the gate is the same).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+        """
+        return np.where(np.asarray(t) > self.after, 0.0, force)
+
     def __call__(self, p: Processed) -> Processed:
         """Apply the step to ``p``."""
         _not_target(p, "GateForce")
-        return p._with(self.label, force=np.where(p.t > self.after, 0.0, p.force))
+        return p._with(self.label, force=self.gated(p.t, p.force))
 
 
 @dataclass(frozen=True)
@@ -246,12 +262,24 @@ class Truncate:
         """Name of the step in :attr:`Processed.steps`."""
         return f"truncate at {self.stop:.6g} s"
 
-    def __call__(self, p: Processed) -> Processed:
-        """Apply the step to ``p``."""
-        keep = p.t <= self.stop
+    def kept(self, t) -> np.ndarray:
+        """Which samples of a record at times ``t`` [s] the step keeps: ``t <= stop`` (bool, shape of ``t``).
+
+        Raises
+        ------
+        AnalysisError
+            If that keeps fewer than 2 samples.
+        """
+        t = np.asarray(t)
+        keep = t <= self.stop
         if np.count_nonzero(keep) < 2:
             raise AnalysisError(f"Truncate(stop={self.stop!r} s) keeps fewer than 2 samples of a record starting at "
-                                f"{p.t[0]:.6g} s")
+                                f"{t[0]:.6g} s")
+        return keep
+
+    def __call__(self, p: Processed) -> Processed:
+        """Apply the step to ``p``."""
+        keep = self.kept(p.t)
         return p._with(self.label, t=p.t[keep], response=p.response[keep], force=p.force[keep])
 
 
