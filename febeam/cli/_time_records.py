@@ -339,16 +339,16 @@ def usable_end(t, response, start: float) -> float:
                             "give --stop SECONDS")
     peak = spectral.spectrum(t, response)
     period = 2 * np.pi / float(peak.omega[1 + np.argmax(np.abs(peak.dft[1:]))])
-    env = hilbert_envelope(response)
+    envelope = hilbert_envelope(response)
     lo = start + 2 * period
-    low = np.nonzero((t > lo) & (env < DECAY_FIT_LEVEL * sigma))[0]
+    low = np.nonzero((t > lo) & (envelope < DECAY_FIT_LEVEL * sigma))[0]
     hi = (t[low[0]] if low.size else t[-1]) - 2 * period
     sel = (t >= lo) & (t <= hi)
     if not hi - lo >= DECAY_FIT_PERIODS * period:
         raise AnalysisError(f"--stop auto: the response's envelope is above {DECAY_FIT_LEVEL:g} x its noise rms "
                             f"({sigma:.3g}) for less than {DECAY_FIT_PERIODS + 4} periods after the burst's end at "
                             f"{start:.6g} s: too little free decay to fit its rate; give --stop SECONDS")
-    slope = np.polyfit(t[sel], np.log(env[sel]), 1)[0]
+    slope = np.polyfit(t[sel], np.log(envelope[sel]), 1)[0]
     if not slope < 0:
         raise AnalysisError(f"--stop auto: the response's envelope does not decay after the burst (fitted rate "
                             f"{-slope:.3g} 1/s): give --stop SECONDS")
