@@ -61,6 +61,7 @@ def run_records(args: argparse.Namespace) -> int:
                     "omega_i": omega_i, "min_coherence": coherence, **span_dict(span), **res.as_dict()})
         return 0
     print(f"{est.n_records} records ({', '.join(args.file)}), {est.estimator}, omega_i = {omega_i:g} rad/s, "
-          f"record {est.record_length:g} s{span_text(span)}, window {lo:.6g}..{hi:.6g} rad/s, min coherence {coherence:.3g}")
+          f"record {est.record_length:g} s{span_text(span)}, window {lo:.6g}..{hi:.6g} rad/s, "
+          f"min coherence {coherence:.3g}")
     print(result_line(res))
     return 0
