@@ -7,6 +7,7 @@ The file must be finalised (the writer disconnected), which
 
 from __future__ import annotations
 
+import math
 import os
 
 import numpy as np
@@ -200,12 +201,83 @@ def blueprint_views(path: str | os.PathLike) -> list[dict]:
     ``{"start": ns, "end": ns}`` on a duration timeline, a sequence number
     otherwise) or ``"VisualBounds2D:range"``.
     """
+    views = _views_with_ids(blueprint(path))
+    for v in views:
+        del v["id"]
+    return views
+
+
+def view_rects(path: str | os.PathLike, width: float, height: float, *, top: float = 0.0,
+               bottom: float = 0.0) -> list[dict]:
+    """Where the stored blueprint puts each view in a window, from its containers' kinds and shares.
+
+    Horizontal and vertical containers split their rectangle by their shares
+    (equal without); a grid fills ``grid_columns`` columns row by row, in equal
+    cells; every tab of a tab container gets the container's rectangle.  The
+    few pixels between panels are left out.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The .rrd file.
+    width, height : float
+        Size of the viewer's window [px].
+    top, bottom : float
+        Rows of the window not given to the views [px]: the viewer's top bar,
+        its time panel.
+
+    Returns
+    -------
+    list of dict
+        The views of :func:`blueprint_views`, each with ``rect`` = (x, y, w, h) [px].
+    """
+    import uuid
+
     bp = blueprint(path)
+    views = {v.pop("id"): v for v in _views_with_ids(bp)}
+    root = "container/" + str(uuid.UUID(bytes=bytes(bp["/viewport"]["ViewportBlueprint:root_container"])))
+    out = []
+
+    def place(item: str, x: float, y: float, w: float, h: float) -> None:
+        if item.startswith("view/"):
+            out.append({**views[item], "rect": (x, y, w, h)})
+            return
+        comps = bp["/" + item]
+        kids = list(comps.get("ContainerBlueprint:contents", []))
+        kind = comps["ContainerBlueprint:container_kind"]
+        if not kids:
+            return
+        if kind == 1:  # tabs
+            for k in kids:
+                place(k, x, y, w, h)
+        elif kind in (2, 3):  # horizontal, vertical
+            shares = comps.get("ContainerBlueprint:col_shares" if kind == 2 else "ContainerBlueprint:row_shares")
+            shares = np.asarray(shares if shares else [1.0] * len(kids), dtype=float)[:len(kids)]
+            edges = np.concatenate([[0.0], np.cumsum(shares) / shares.sum()])
+            for k, a, b in zip(kids, edges[:-1], edges[1:]):
+                if kind == 2:
+                    place(k, x + a * w, y, (b - a) * w, h)
+                else:
+                    place(k, x, y + a * h, w, (b - a) * h)
+        elif kind == 4:  # grid
+            cols = int(comps.get("ContainerBlueprint:grid_columns") or math.ceil(math.sqrt(len(kids))))
+            rows = math.ceil(len(kids) / cols)
+            for i, k in enumerate(kids):
+                r, c = divmod(i, cols)
+                place(k, x + c * w / cols, y + r * h / rows, w / cols, h / rows)
+        else:
+            raise KeyError(f"container {item} of unknown kind {kind}")
+
+    place(root, 0.0, float(top), float(width), float(height) - top - bottom)
+    return out
+
+
+def _views_with_ids(bp: dict[str, dict]) -> list[dict]:
     views = []
     for ent, comps in bp.items():
         if ent.startswith("/view/") and ent.count("/") == 2 and "ViewBlueprint:class_identifier" in comps:
-            view = {"kind": comps["ViewBlueprint:class_identifier"], "name": comps.get("ViewBlueprint:display_name"),
-                    "origin": comps.get("ViewBlueprint:space_origin")}
+            view = {"id": ent[1:], "kind": comps["ViewBlueprint:class_identifier"],
+                    "name": comps.get("ViewBlueprint:display_name"), "origin": comps.get("ViewBlueprint:space_origin")}
             for sub, props in bp.items():
                 if sub.startswith(ent + "/"):
                     view.update(props)
