@@ -165,8 +165,9 @@ def test_the_blueprint_opens_where_things_happen(recorded):
     shown = min(window, t_end_frames)
     for origin in ("/response/x", "/excitation/F", "/excitation/f"):
         assert by_origin[origin]["TimeAxis:view_range"] == {"start": 0, "end": round(shown * 1e9)}
-    assert by_origin["/response/z"]["TimeAxis:view_range"] == {"start": 0, "end": round(2.9999 * 1e9)}
-    z_peak = max(np.abs(tr.z).max() for tr in recorded["traces"])
+    # z opens on the same time (on the whole record z at omega_i* covers the others); its y axis on what is shown
+    assert by_origin["/response/z"]["TimeAxis:view_range"] == {"start": 0, "end": round(shown * 1e9)}
+    z_peak = max(np.abs(np.exp(tr.omega_i * tr.t) * tr.x)[tr.t <= shown].max() for tr in recorded["traces"])
     assert by_origin["/response/z"]["ScalarAxis:range"] == pytest.approx([-1.15 * z_peak, 1.15 * z_peak])
     panel = rrd_read.blueprint(recorded["path"])["/time_panel"]
     assert panel["TimePanelBlueprint:timeline"] == "time"

@@ -20,7 +20,9 @@ and, as static data shown on every timeline:
   (``/modes/undeformed_<j>``, ``/modes/label_<j>`` with omega_n, zeta and
   omega_i*), each scaled to a peak of :data:`~febeam.viz.export.DISPLAY_FRACTION`
   of the structure's length, the same display scale as ``mode_j`` of
-  ``modes.vtu`` (the factor is the static ``display_scale`` of the mode's entity);
+  ``modes.vtu`` (the factor is the static ``display_scale`` of the mode's entity),
+  each a line of at most :data:`~febeam.model.points.MAX_DISPLAY_POINTS` exact
+  points (:func:`mode_points`);
 * ``/frf/normalised/<key>`` and ``/frf/magnitude/<key>`` -- |H(omega)| of each
   simulation on an ``omega_mrad_s`` sequence timeline (omega in mrad/s), and
   ``/frf_bars/<key>/half_power_band``, ``/frf_bars/<key>/outside`` -- the
@@ -43,9 +45,10 @@ and a series still longer keeps the extremes of each span of time
 (:func:`_decimate`).
 
 The default blueprint (:func:`default_blueprint`) opens the time series on
-:func:`event_window` (the burst and its decay; z(t), whose steady amplitude
-is the result, on the whole record) and loops playback over that window, in
-which the animated beam has frames, at a speed that shows the oscillation.
+:func:`event_window` (the burst and its decay, where every simulation's z(t)
+can be told apart; z at omega_i* is steady there already) and loops playback
+over that window, in which the animated beam has frames, at a speed that
+shows the oscillation.
 Long series go through the columnar ``send_columns``; nothing is logged
 sample by sample.  Written and read with rerun-sdk 0.46 (see the README for
 the versions supported).
@@ -75,6 +78,7 @@ from ..errors import AnalysisError
 from ..numerics.exponential import exp_scaled
 from ..model.system import LinearSystem
 from .export import DISPLAY_FRACTION, display_scale
+from ..model.points import MAX_DISPLAY_POINTS, display_points
 from .shapes import nodal_deflection, node_positions, smooth_deflection
 
 APPLICATION_ID = "febeam"
@@ -453,10 +457,48 @@ def mode_label(modal, poles, j: int) -> str:
     return label
 
 
+def mode_points(system: LinearSystem, shapes: np.ndarray, nodal: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Points of the drawn mode-shape lines: at most :data:`~febeam.model.points.MAX_DISPLAY_POINTS`, each exact.
+
+    The line through them is drawn straight, so the points are values of the
+    element's own interpolant (:func:`~febeam.viz.shapes.smooth_deflection`)
+    at the positions shown: 8 per element when that fits on the screen's
+    points, else as many per element as fit, else (a mesh of more elements
+    than points) the nodal values at the nodes of
+    :func:`~febeam.model.points.display_points` (every k-th node and both
+    ends) -- the same rule as the animated deflection of a fine mesh.
+
+    Parameters
+    ----------
+    system : LinearSystem
+        The structure.
+    shapes : ndarray, shape (n_modes, n_dof)
+        Mode shapes, one per row [m per unit of the shape].
+    nodal : ndarray, shape (n_modes, n_points), optional
+        ``nodal_deflection(system, shapes)``, when already computed.
+
+    Returns
+    -------
+    x : ndarray, shape (n_shown,)
+        Positions [m], increasing, n_shown <= ``MAX_DISPLAY_POINTS`` for a beam.
+    w : ndarray, shape (n_modes, n_shown)
+        Deflection of each shape at ``x``.
+    """
+    n_el = system.mesh.n_elements if system.mesh is not None else 0
+    per = min(8, (MAX_DISPLAY_POINTS - 1) // n_el) if n_el else 8
+    if system.mesh is None or per >= 1:
+        return smooth_deflection(system, shapes, per_element=per)
+    nodal = nodal_deflection(system, shapes) if nodal is None else nodal
+    keep = display_points(nodal.shape[-1])
+    return node_positions(system)[keep], nodal[..., keep]
+
+
 def log_modes(rec, system: LinearSystem, modal, poles=None, *, origin: str = "/modes") -> list[str]:
     """Log every mode shape as a static 2-D line strip ``<origin>/mode_<j>``, each in its own lane.
 
-    Each shape is scaled so that its peak nodal |w| is
+    Each shape is a line through the points of :func:`mode_points` (at most
+    :data:`~febeam.model.points.MAX_DISPLAY_POINTS`, exact), scaled so that its peak nodal |w| is
     :data:`~febeam.viz.export.DISPLAY_FRACTION` (10 %) of the structure's
     length -- the display scale of ``mode_j`` in ``modes.vtu``, by the same
     function (:func:`~febeam.viz.export.display_scale`); the factor [m per
@@ -488,8 +530,9 @@ def log_modes(rec, system: LinearSystem, modal, poles=None, *, origin: str = "/m
 
     span = _span(system)
     shapes = np.asarray(modal.shapes).T
-    x, w = smooth_deflection(system, shapes)
-    scale = display_scale(system, nodal_deflection(system, shapes))
+    nodal = nodal_deflection(system, shapes)
+    x, w = mode_points(system, shapes, nodal)
+    scale = display_scale(system, nodal)
     paths = []
     for j in range(w.shape[0]):
         lane = MODE_LANE * span * j
@@ -498,7 +541,7 @@ def log_modes(rec, system: LinearSystem, modal, poles=None, *, origin: str = "/m
         rec.log(ent, rr.LineStrips2D([_strip2d(x, lane, scale[j] * w[j])], colors=[color], radii=0.004 * span,
                                      draw_order=20.0), static=True, strict=True)
         rec.log(ent, rr.AnyValues(display_scale=float(scale[j])), static=True, strict=True)
-        rec.log(f"{origin}/undeformed_{j + 1}", rr.LineStrips2D([_strip2d(x, lane, np.zeros_like(x))], colors=[GREY],
+        rec.log(f"{origin}/undeformed_{j + 1}", rr.LineStrips2D([_strip2d(x[[0, -1]], lane, np.zeros(2))], colors=[GREY],
                                                                radii=0.0015 * span, draw_order=10.0),
                 static=True, strict=True)
         rec.log(f"{origin}/label_{j + 1}", rr.Points2D([(0.5 * (x[0] + x[-1]), lane - 0.2 * span)], radii=0.0, colors=[color],
@@ -730,6 +773,48 @@ def log_text(rec, entity: str, markdown: str) -> str:
 
 
 # ------------------------------------------------------------ layout
+#: Half-height of the z(t) plot's y axis, in units of :func:`z_peak`.
+Z_RANGE = 1.15
+
+
+def z_peak(traces: Sequence[Trace], window: float | None, *, growth: float = 2.0) -> float | None:
+    """Largest |z| [m] shown of the simulations whose z does not grow: the z(t) plot's y scale.
+
+    The z(t) plot opens on ``[0, window]`` after each trace's first sample
+    (all of it: None).  A z grows there when omega_i exceeds omega_i* (z is
+    the response of the structure with its damping lowered by omega_i); its
+    peak, at the window's end, would flatten every other z to a line.  So the
+    peak is taken over the traces whose largest |z| in the window's second
+    half is at most ``growth`` times that in its first half (over every trace
+    when all grow); a growing z runs off the plot, which shows that it grows.
+
+    Parameters
+    ----------
+    traces : sequence of Trace
+        The simulations.
+    window : float or None
+        Time shown [s] from each trace's first sample; None: the whole record.
+    growth : float
+        Ratio of the second half's peak to the first half's above which a z grows [–].
+
+    Returns
+    -------
+    float or None
+        The peak [m]; None without traces or when every z shown is zero or non-finite.
+    """
+    kept, grown = [], []
+    for tr in traces:
+        t = tr.t - tr.t[0]
+        end = float(t[-1]) if window is None else float(window)
+        z = np.where(np.isfinite(tr.z), np.abs(tr.z), 0.0)
+        first, second = z[t <= 0.5 * end], z[(t > 0.5 * end) & (t <= end)]
+        p1 = float(first.max()) if first.size else 0.0
+        p2 = float(second.max()) if second.size else 0.0
+        (grown if p2 > growth * p1 else kept).append(max(p1, p2))
+    peak = max(kept or grown, default=0.0)
+    return peak if peak > 0 else None
+
+
 def event_window(traces: Sequence[Trace], *, floor: float = 0.01, margin: float = 1.15) -> float | None:
     """End of the time in which things happen [s]: the burst and the decay of x.
 
@@ -767,21 +852,27 @@ def _seconds(t: float):
 
 def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam: bool = True, lanes: int = 1,
                       n_modes: int = 0, span: float = 1.0, window: float | None = None,
-                      record_end: float | None = None, frame_step: float | None = None,
+                      frame_step: float | None = None,
                       output: str = "output", load_unit: str = "N", z_peak: float | None = None):
     """The layout stored in a febeam recording.
 
     Left: the animated structure (one lane per simulation) and the mode
-    shapes (one lane each), both 2-D.  Middle: x(t), z(t), F(t), f(t), each
-    titled with its unit; x, F and f open on ``[0, window]`` (the burst and
-    its decay, :func:`event_window`), z on the whole record, where its steady
-    amplitude at omega_i* is the result.  Right: the FRF of each decay
+    shapes (one lane each), both 2-D.  Middle: two rows of two plots, x(t)
+    beside z(t) and F(t) beside f(t), each titled with its unit, all opening
+    on ``[0, window]`` (the burst and its decay, :func:`event_window`).  On
+    the whole record z at omega_i* is a steady band that covers the other
+    simulations' z, which have decayed within the window's first part; on the
+    window each is seen, with z's y axis at +- :data:`Z_RANGE` times
+    ``z_peak``.  Two rows, not a stack of four, and the time panel collapsed
+    to its playback bar give each plot the height (~460 px of a 1080 px
+    window) that its y tick labels need: the viewer labels powers of ten at
+    least 20 px apart, and a range of +- 7.8 mm has 1 mm steps.  Right: the FRF of each decay
     exponent as a bar chart against omega [rad/s] around its peak, a line
     plot of all of them on the ``omega_mrad_s`` timeline opening on the
     sharpest peak, the Q_eff table and the model summary.  The ``time``
     timeline is active; playback loops over ``[0, window]`` at a speed that
     plays 30 animation frames per second.  The blueprint and selection panels
-    start collapsed.
+    start collapsed, and the time panel shows its playback bar alone.
 
     Parameters
     ----------
@@ -795,8 +886,6 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
         Length of the structure [m].
     window : float, optional
         End of the time range the views open on [s] (default: all).
-    record_end : float, optional
-        End of the record [s].
     frame_step : float, optional
         Time between animation frames [s]; sets the playback speed.
     output : str
@@ -804,7 +893,8 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
     load_unit : str
         Unit of F and f.
     z_peak : float, optional
-        Largest |z| [m]: the z plot's y axis opens on +- 1.15 times it.
+        Largest |z| [m] in the window (:func:`z_peak`): the z plot's y axis
+        opens on +- :data:`Z_RANGE` times it.
     """
     import rerun.blueprint as rrb
     from rerun.blueprint.components import AbsoluteTimeRange
@@ -827,16 +917,17 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
             visual_bounds=rrb.VisualBounds2D(x_range=(-0.05 * span, 1.05 * span),
                                              y_range=(-0.3 * span, MODE_LANE * span * (max(n_modes, 1) - 1) + 0.15 * span))))
     legend = rrb.PlotLegend(corner="RightTop", visible=True)  # the burst is on the left
-    short = None if window is None else f", {window:.3g} s shown (zoom out for all)"
+    # short titles: a plot is half a column wide.  The time axis states its unit (ms, s) itself.
+    shown = "" if window is None else f", first {window:.3g} s"
     middle = [
-        rrb.TimeSeriesView(name=f"Response x(t) at {output} [m] against t [s]{short or ''}", origin="/response/x",
+        rrb.TimeSeriesView(name=f"x(t) at {output} [m]{shown}", origin="/response/x", axis_x=opening(window),
+                           plot_legend=legend),
+        rrb.TimeSeriesView(name=f"z(t) = e^(ωi t) x(t) [m]{shown}", origin="/response/z", axis_x=opening(window),
+                           plot_legend=legend,
+                           axis_y=None if not z_peak else rrb.ScalarAxis(range=(-Z_RANGE * z_peak, Z_RANGE * z_peak))),
+        rrb.TimeSeriesView(name=f"Load F(t) = e^(−ωi t) f(t) [{load_unit}]", origin="/excitation/F",
                            axis_x=opening(window), plot_legend=legend),
-        rrb.TimeSeriesView(name="Target response z(t) = e^(ωi t) x(t) [m] against t [s], whole record",
-                           origin="/response/z", axis_x=opening(record_end), plot_legend=legend,
-                           axis_y=None if not z_peak else rrb.ScalarAxis(range=(-1.15 * z_peak, 1.15 * z_peak))),
-        rrb.TimeSeriesView(name=f"Applied load F(t) = e^(−ωi t) f(t) [{load_unit}] against t [s]",
-                           origin="/excitation/F", axis_x=opening(window), plot_legend=legend),
-        rrb.TimeSeriesView(name=f"Target excitation f(t) [{load_unit}] against t [s]", origin="/excitation/f",
+        rrb.TimeSeriesView(name=f"Target excitation f(t) [{load_unit}]", origin="/excitation/f",
                            axis_x=opening(window), plot_legend=legend),
     ]
     right = []
@@ -858,9 +949,10 @@ def default_blueprint(frfs: Sequence[FrfCurve] = (), *, modes: bool = True, beam
     if left:
         columns.append(rrb.Vertical(*left))
         shares.append(3)
-    columns += [rrb.Vertical(*middle), rrb.Vertical(*right, row_shares=[3, 1, 2][-len(right):])]
-    shares += [4, 3]
-    panel = {"timeline": "time"}
+    # two rows of two plots (x beside z, F beside f), not a stack of four: a plot's y labels need height
+    columns += [rrb.Grid(*middle, grid_columns=2), rrb.Vertical(*right, row_shares=[5, 2, 3][-len(right):])]
+    shares += [5, 3]
+    panel = {"timeline": "time", "state": "collapsed"}  # the playback bar alone: the plots get the height
     if window is not None:
         panel.update(time_selection=AbsoluteTimeRange(0, int(round(window * 1e9))), loop_mode="selection")
     if frame_step is not None and frame_step > 0:
@@ -1011,10 +1103,9 @@ def write_recording(
     blueprint = default_blueprint(frfs, modes=modal is not None, beam=system is not None and bool(traces),
                                   lanes=len(traces), n_modes=0 if modal is None else modal.n_modes,
                                   span=_span(system) if system is not None else 1.0, window=window,
-                                  record_end=max((float(tr.t[-1]) for tr in traces), default=None),
                                   frame_step=frame_step, output=traces[0].output if traces else "output",
                                   load_unit=traces[0].load_unit if traces else "N",
-                                  z_peak=max((float(np.max(np.abs(tr.z))) for tr in traces), default=None))
+                                  z_peak=z_peak(traces, window))
     entities: list[str] = []
     scale = deflection_scale(system, traces) if system is not None else None
     n_frames = 0
