@@ -139,3 +139,18 @@ def test_mode_lines_between_coarse_and_fine_meshes_are_exact():
                                    atol=1e-12 * np.abs(w[j]).max())
     coarse = febeam.Beam.rectangular(0.13, 0.02, 4.76e-3, 4.35e9, 1180, n_elements=40).system()
     assert len(mode_points(coarse, febeam.modes(coarse, 2).shapes.T)[0]) == 40 * 8 + 1  # as before: 8 per element
+
+
+def test_a_growing_z_is_translucent_and_named_so(three_runs):
+    """The run that runs off the z plot is drawn over the others (last, by omega_i): they show through it."""
+    from febeam.viz.rerun_log import GROWING_Z
+
+    path, runs = three_runs
+    for tr, grows in zip(runs, (False, False, True)):
+        rgba = rrd_read.static_values(path, f"/response/z/{tr.key}", "SeriesLines:colors")[0]
+        name = rrd_read.static_values(path, f"/response/z/{tr.key}", "SeriesLines:names")[0]
+        width = rrd_read.static_values(path, f"/response/z/{tr.key}", "SeriesLines:widths")[0]
+        assert (rgba & 0xFF) == (GROWING_Z[0] if grows else 255), tr.omega_i
+        assert name.endswith(", grows") == grows and width == (GROWING_Z[1] if grows else 1.5)
+        x_rgba = rrd_read.static_values(path, f"/response/x/{tr.key}", "SeriesLines:colors")[0]
+        assert x_rgba >> 8 == rgba >> 8 and (x_rgba & 0xFF) == 255  # same hue as its x; x is never translucent

@@ -415,7 +415,7 @@ def log_series(rec, entity: str, t: np.ndarray, values: np.ndarray, *, name: str
     name : str
         Series name shown in the legend (with its unit).
     color : sequence of int
-        RGB colour of the line, 0-255.
+        RGB (or RGBA) colour of the line, 0-255.
     width : float
         Line width [UI points].
 
@@ -775,18 +775,19 @@ def log_text(rec, entity: str, markdown: str) -> str:
 # ------------------------------------------------------------ layout
 #: Half-height of the z(t) plot's y axis, in units of :func:`z_peak`.
 Z_RANGE = 1.15
+#: Opacity (0-255) and width [UI points] of a growing z(t) (:func:`z_grows`): drawn over the runs it crosses,
+#: the others show through it.
+GROWING_Z = (110, 1.0)
 
 
-def z_peak(traces: Sequence[Trace], window: float | None, *, growth: float = 2.0) -> float | None:
-    """Largest |z| [m] shown of the simulations whose z does not grow: the z(t) plot's y scale.
+def z_grows(traces: Sequence[Trace], window: float | None, *, growth: float = 2.0) -> list[tuple[float, bool]]:
+    """For each trace: its largest |z| [m] shown, and whether its z grows there.
 
     The z(t) plot opens on ``[0, window]`` after each trace's first sample
     (all of it: None).  A z grows there when omega_i exceeds omega_i* (z is
-    the response of the structure with its damping lowered by omega_i); its
-    peak, at the window's end, would flatten every other z to a line.  So the
-    peak is taken over the traces whose largest |z| in the window's second
-    half is at most ``growth`` times that in its first half (over every trace
-    when all grow); a growing z runs off the plot, which shows that it grows.
+    the response of the structure with its damping lowered by omega_i): its
+    largest |z| in the window's second half is more than ``growth`` times that
+    in its first half.
 
     Parameters
     ----------
@@ -799,10 +800,10 @@ def z_peak(traces: Sequence[Trace], window: float | None, *, growth: float = 2.0
 
     Returns
     -------
-    float or None
-        The peak [m]; None without traces or when every z shown is zero or non-finite.
+    list of (float, bool)
+        Peak |z| shown (non-finite values left out) and whether z grows, per trace.
     """
-    kept, grown = [], []
+    out = []
     for tr in traces:
         t = tr.t - tr.t[0]
         end = float(t[-1]) if window is None else float(window)
@@ -810,8 +811,20 @@ def z_peak(traces: Sequence[Trace], window: float | None, *, growth: float = 2.0
         first, second = z[t <= 0.5 * end], z[(t > 0.5 * end) & (t <= end)]
         p1 = float(first.max()) if first.size else 0.0
         p2 = float(second.max()) if second.size else 0.0
-        (grown if p2 > growth * p1 else kept).append(max(p1, p2))
-    peak = max(kept or grown, default=0.0)
+        out.append((max(p1, p2), p2 > growth * p1))
+    return out
+
+
+def z_peak(traces: Sequence[Trace], window: float | None) -> float | None:
+    """Largest |z| [m] shown of the simulations whose z does not grow (:func:`z_grows`): the z(t) plot's y scale.
+
+    A growing z peaks at the window's end and would flatten every other z to
+    a line; it runs off the plot instead, which shows that it grows (and is
+    drawn thinner and translucent, :data:`GROWING_Z`).  When every z grows,
+    the largest of them.  None without traces or when every z shown is zero.
+    """
+    rows = z_grows(traces, window)
+    peak = max([p for p, grows in rows if not grows] or [p for p, _ in rows], default=0.0)
     return peak if peak > 0 else None
 
 
@@ -1106,6 +1119,7 @@ def write_recording(
                                   frame_step=frame_step, output=traces[0].output if traces else "output",
                                   load_unit=traces[0].load_unit if traces else "N",
                                   z_peak=z_peak(traces, window))
+    growing = z_grows(traces, window)
     entities: list[str] = []
     scale = deflection_scale(system, traces) if system is not None else None
     n_frames = 0
@@ -1118,16 +1132,18 @@ def write_recording(
             entities += log_modes(rec, system, modal, poles)
         if scale is not None:
             rec.log("/beam/deflection", rr.AnyValues(deflection_scale=scale), static=True, strict=True)
-        for i, tr in enumerate(traces):
+        for i, (tr, (_, grows)) in enumerate(zip(traces, growing)):
             color = PALETTE[i % len(PALETTE)]
-            for ent, values, name in (
-                (f"/response/x/{tr.key}", tr.x, f"x [m] ({tr.output}), {tr.label}"),
-                (f"/response/z/{tr.key}", tr.z, f"z [m] ({tr.output}), {tr.label}"),
-                (f"/excitation/F/{tr.key}", tr.F, f"F [{tr.load_unit}], {tr.label}"),
-                (f"/excitation/f/{tr.key}", tr.f, f"f [{tr.load_unit}], {tr.label}"),
+            z_look = dict(color=(*color, GROWING_Z[0]), width=GROWING_Z[1]) if grows else dict(color=color)
+            z_name = f"z [m] ({tr.output}), {tr.label}" + (", grows" if grows else "")
+            for ent, values, name, look in (
+                (f"/response/x/{tr.key}", tr.x, f"x [m] ({tr.output}), {tr.label}", dict(color=color)),
+                (f"/response/z/{tr.key}", tr.z, z_name, z_look),
+                (f"/excitation/F/{tr.key}", tr.F, f"F [{tr.load_unit}], {tr.label}", dict(color=color)),
+                (f"/excitation/f/{tr.key}", tr.f, f"f [{tr.load_unit}], {tr.label}", dict(color=color)),
             ):
                 keep = _decimate(tr.t, values, max_samples)
-                log_series(rec, ent, tr.t[keep], values[keep], name=name, color=color)
+                log_series(rec, ent, tr.t[keep], values[keep], name=name, **look)
                 entities.append(ent)
             if system is not None:
                 paths, n = log_deflection(rec, system, tr, index=i, scale=scale or 1.0,
