@@ -122,3 +122,28 @@ def test_run_size_counts_the_record_and_the_runs_without_running():
     assert len(run.simulations) == 4 and all(len(s.t) == 5001 for s in run.simulations)
     with pytest.raises(Exception, match="dt must be smaller than duration"):
         run_size(model, duration=1.0, dt=2.0)
+
+
+def test_the_figure_process_is_ended_before_the_folder_is_cleaned(tmp_path, capsys, monkeypatch):
+    # the copy writes a new file into the folder every millisecond from the moment it may; this process fails
+    # once the copy has started writing: its clean-up must come after the copy has ended, or it races the copy
+    out = tmp_path / "out"
+
+    def scribbling(run, folder):
+        for k in range(100_000):
+            (Path(folder) / f"late_{k}.png").write_bytes(b"late")
+            time.sleep(0.001)
+        return {}
+
+    def broken(*args, **kwargs):
+        deadline = time.monotonic() + 30.0
+        while not any(out.glob("late_*.png")) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(run_report, "run_figures", scribbling)
+    monkeypatch.setattr(run_report, "record_run", broken)
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 2
+    assert "No space left on device" in capsys.readouterr().err
+    time.sleep(0.2)
+    assert not out.exists(), sorted(p.name for p in out.iterdir())[:5]

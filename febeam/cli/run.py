@@ -147,18 +147,24 @@ def run(args: argparse.Namespace) -> int:
         folder = _folder(args, model)
         # created and locked now: a second run into it is refused; a failure removes what this run published
         with output_folder(folder, force=args.force), published_or_none([args.rerun]):
-            if early is not None:
-                early.go()
-            out = sys.stderr if args.json else sys.stdout
-            for line in model.report():
-                print(line, file=out)
-            result = run_experiment(model, **kw)
-            if early is not None and not early.accepted():
-                early = None  # a run too large to compute twice: its figures are drawn here, after it
-            return _written(args, model, folder, result, early, out)
+            try:
+                if early is not None:
+                    early.go()
+                out = sys.stderr if args.json else sys.stdout
+                for line in model.report():
+                    print(line, file=out)
+                result = run_experiment(model, **kw)
+                if early is not None and not early.accepted():
+                    early = None  # a run too large to compute twice: its figures are drawn here, after it
+                return _written(args, model, folder, result, early, out)
+            except BaseException:
+                if early is not None:
+                    early.stop()  # here, before the folder's clean-up: nothing writes into it afterwards
+                    early = None
+                raise
     except BaseException:
         if early is not None:
-            early.stop()  # before the folder's clean-up: nothing writes into it afterwards
+            early.stop()  # a failure before the folder was taken: the copy has written nothing
         raise
 
 
