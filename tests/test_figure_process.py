@@ -147,3 +147,21 @@ def test_the_figure_process_is_ended_before_the_folder_is_cleaned(tmp_path, caps
     assert "No space left on device" in capsys.readouterr().err
     time.sleep(0.2)
     assert not out.exists(), sorted(p.name for p in out.iterdir())[:5]
+
+
+def test_stop_signals_no_process_once_the_copy_has_ended(monkeypatch):
+    # once the copy has been waited for, its pid (the number of its process group) is free for another
+    killed = []
+    monkeypatch.setattr(_figure_process.os, "killpg", lambda pgid, sig: killed.append(pgid))
+    declined = _figure_process.FigureProcess(lambda: None)
+    assert declined.accepted() is False
+    declined.stop()
+
+    def broken():
+        raise ZeroDivisionError("in the copy")
+
+    failed = _figure_process.FigureProcess(broken)
+    with pytest.raises(ZeroDivisionError):
+        failed.accepted()
+    failed.stop()
+    assert killed == []

@@ -72,6 +72,7 @@ class FigureProcess:
         self._receive, send = ctx.Pipe(duplex=False)  # copy -> here: "accepted"/"declined", then the result
         wait, self._go = ctx.Pipe(duplex=False)  # here -> copy: the folder is ours
         self._accepted: bool | None = None
+        self._ended = False  # the copy has ended and been waited for, and the pipes are closed
 
         def child() -> None:
             # a process group of its own, with the figure process it forks: stop() ends both at once
@@ -130,6 +131,7 @@ class FigureProcess:
 
     def _failed(self, value) -> AnalysisError:
         self._proc.join()
+        self._close()
         return value or AnalysisError(f"the process drawing the figures ended without a result "
                                       f"(exit code {self._proc.exitcode})")
 
@@ -158,7 +160,10 @@ class FigureProcess:
 
     def stop(self) -> None:
         """End the figure processes (this one failed: their figures are not wanted) and wait until
-        they have: nothing writes into the folder after this returns."""
+        they have: nothing writes into the folder after this returns.  Nothing to do once the copy has
+        ended and been waited for (its process group's number may have been given to another)."""
+        if self._ended:
+            return
         try:
             os.killpg(self._proc.pid, signal.SIGKILL)
         except OSError:  # the group has ended already
@@ -172,5 +177,6 @@ class FigureProcess:
         self._close()
 
     def _close(self) -> None:
+        self._ended = True
         self._receive.close()
         self._go.close()
