@@ -165,3 +165,17 @@ def test_stop_signals_no_process_once_the_copy_has_ended(monkeypatch):
         failed.accepted()
     failed.stop()
     assert killed == []
+
+
+def test_the_copy_ends_when_this_process_ends_before_the_folder_is_its(tmp_path):
+    # this process killed (SIGKILL) before go(): the kernel closes its end of the go pipe, and the copy, which
+    # must not hold that end itself, reads EOF and ends without writing (closed here by hand)
+    early = _figure_process.FigureProcess(lambda: (None, tmp_path))
+    assert early.accepted() is True
+    early._go.close()
+    early._proc.join(timeout=10)
+    try:
+        assert early._proc.exitcode == 0
+        assert list(tmp_path.iterdir()) == []
+    finally:
+        early.stop()

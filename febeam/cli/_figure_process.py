@@ -77,6 +77,9 @@ class FigureProcess:
         def child() -> None:
             # a process group of its own, with the figure process it forks: stop() ends both at once
             os.setpgid(0, 0)
+            # this process's ends: held here too, the go pipe would never read EOF when this process dies
+            self._go.close()
+            self._receive.close()
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, 1)  # what the model and the run print is this process's to print
             os.dup2(devnull, 2)
