@@ -179,3 +179,15 @@ def test_the_copy_ends_when_this_process_ends_before_the_folder_is_its(tmp_path)
         assert list(tmp_path.iterdir()) == []
     finally:
         early.stop()
+
+
+def test_a_failure_in_the_copy_says_where_it_was_raised():
+    def broken_in_the_copy():
+        raise ZeroDivisionError("in the copy")
+
+    failed = _figure_process.FigureProcess(broken_in_the_copy)
+    with pytest.raises(ZeroDivisionError) as info:
+        failed.accepted()
+    notes = "\n".join(getattr(info.value, "__notes__", []))
+    assert "raised in the process drawing the figures" in notes and "in broken_in_the_copy" in notes
+    assert str(info.value) == "in the copy"

@@ -131,3 +131,17 @@ def test_the_callers_files_are_written_once_after_the_figures(short_run, tmp_pat
         assert all(done[n] == tmp_path / n and done[n].read_text() == n for n in also)
     with pytest.raises(AnalysisError, match=r"also has the names of figures: \['frf'\]"):
         run_report.run_figures(short_run, tmp_path, also={"frf": writer("x")})
+
+
+def test_a_failure_in_the_forked_process_says_where_it_was_raised():
+    # the frames stay in the child: the exception raised here carries them as a note, which a traceback prints
+    import time
+
+    def broken_in_the_child():
+        raise ZeroDivisionError("in the child")
+
+    with pytest.raises(ZeroDivisionError) as info:
+        run_report._written_in_fork({"broken": broken_in_the_child, "fine": lambda: "here"}, lambda: time.sleep(0.3))
+    notes = "\n".join(getattr(info.value, "__notes__", []))
+    assert "raised in the process drawing figures" in notes and "in broken_in_the_child" in notes
+    assert str(info.value) == "in the child"  # the one-line message is unchanged

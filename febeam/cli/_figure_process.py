@@ -104,10 +104,9 @@ class FigureProcess:
                     result = ("ok", run_figures(run, folder))
             except BaseException as exc:  # noqa: BLE001 -- every failure goes back to the parent
                 result = ("error", exc)
-            try:
-                send.send(result)
-            except Exception:  # an exception that does not pickle: send its text
-                send.send(("error", AnalysisError(f"drawing the figures failed: {result[1]!r}")))
+            from ..viz.run_report import send_outcome
+
+            send_outcome(send, result, "process drawing the figures")
 
         # not a daemon: it forks a figure process of its own
         self._proc = ctx.Process(target=child, name="febeam-figures", daemon=False)

@@ -228,10 +228,7 @@ def _written_in_fork(writers: dict[str, Callable[[], Path]],
             result = ("ok", draw())
         except BaseException as exc:  # noqa: BLE001 -- every failure goes back to the parent
             result = ("error", exc)
-        try:
-            send.send(result)
-        except Exception:  # an exception that does not pickle: send its text
-            send.send(("error", AnalysisError(f"drawing a figure failed: {result[1]!r}")))
+        send_outcome(send, result, "process drawing figures")
 
     proc = ctx.Process(target=child, name="febeam-figures", daemon=True)
     proc.start()
@@ -254,6 +251,37 @@ def _written_in_fork(writers: dict[str, Callable[[], Path]],
         raise value or AnalysisError(f"the process drawing figures ended without a result "
                                      f"(exit code {proc.exitcode})")
     return {**done, **value}
+
+
+def send_outcome(send, outcome: tuple[str, object], what: str) -> None:
+    """Send a forked process's outcome, ``("ok", value)`` or ``("error", exception)``, to its parent.
+
+    Parameters
+    ----------
+    send : multiprocessing.connection.Connection
+        The writing end of the pipe to the parent.
+    outcome : tuple
+        ``("ok", value)`` or ``("error", exception)``.
+    what : str
+        The process, for the messages ("process drawing figures").
+
+    Notes
+    -----
+    An exception's frames do not pickle: where it was raised goes along as a note
+    (:meth:`BaseException.add_note`), which a traceback printed by the parent shows and a one-line
+    error message (``str(exc)``) leaves out.  An exception that does not pickle is sent as an
+    :class:`~febeam.errors.AnalysisError` with its text.
+    """
+    import traceback
+
+    status, value = outcome
+    if status == "error" and isinstance(value, BaseException) and value.__traceback__ is not None:
+        frames = "".join(traceback.format_tb(value.__traceback__)).rstrip()
+        value.add_note(f"raised in the {what} (pid {os.getpid()}), most recent call last:\n{frames}")
+    try:
+        send.send(outcome)
+    except Exception:  # an exception that does not pickle: send its text
+        send.send(("error", AnalysisError(f"the {what} failed: {value!r}")))
 
 
 def figure_writers(run, folder: str | os.PathLike) -> dict[str, Callable[[], Path]]:
