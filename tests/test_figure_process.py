@@ -105,7 +105,7 @@ def test_the_figure_process_declines_or_reports_its_failure():
 
 
 def test_only_small_runs_are_computed_twice():
-    # the acrylic model's run: 81 DOFs, 100,001 samples, 3 decay exponents: 120 MB of records
+    # the acrylic model's run with a ten times longer record: 80 DOFs, 1,000,001 samples, 3 decay exponents: 120 MB
     assert _figure_process.worth_computing_twice(81, 1_000_001, 3)
     assert not _figure_process.worth_computing_twice(81, 1_000_001, 7)  # 280 MB
     assert not _figure_process.worth_computing_twice(20_002, 1001, 3)

@@ -6,7 +6,7 @@ matplotlib's import (~0.4 s).  :class:`FigureProcess` forks as the command
 starts instead.  The copy loads the model and computes the run itself,
 with the same code on the same input (the same numbers, bit for bit: its
 PNGs equal those drawn from this process's result, as
-``tests/test_cli_run.py`` checks), imports matplotlib, and, once this
+``tests/test_figure_process.py`` checks), imports matplotlib, and, once this
 process has taken the output folder (:meth:`FigureProcess.go`), draws the
 figures in two processes (:func:`febeam.viz.run_report.run_figures`).
 Meanwhile this process loads the model, computes the run, writes the
@@ -26,10 +26,14 @@ from pathlib import Path
 from ..errors import AnalysisError
 
 #: Most bytes of recorded arrays (5 float64 arrays of the record per simulation) a run may hold to be
-#: computed twice: the copy holds its own (the acrylic model's run: 120 MB).
+#: computed twice: the copy holds its own (the acrylic model's run: 3 x 100,001 samples, 12 MB).
 TWICE_BYTES = 256 * 2**20
 #: Most degrees of freedom of a model whose run is computed twice (loading and calibrating the model,
-#: its modes and the simulations all grow with them).
+#: its modes and the simulations all grow with them).  Between 1000 and 2000 the two runs are not the same
+#: bits by construction: a dense block of :data:`febeam.threads.DENSE_PARALLEL` rows or more takes its BLAS
+#: threads from the load average at that moment (:func:`febeam.threads.thread_limit`), and a general dense
+#: eigensolve differs in its last bits with 1 or 2 threads.  A run reaches one only for a chain keeping
+#: every mode (``modes`` method "dense"), whose tridiagonal K gives the same bits either way (checked at 1200 DOFs).
 TWICE_DOFS = 2000
 
 

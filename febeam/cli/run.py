@@ -14,7 +14,11 @@ On Linux with two cores or more, the figures are drawn by a process forked as
 the command starts, which loads the model and computes the run itself while
 this one does and writes the recording and the other files
 (:mod:`febeam.cli._figure_process`; a run too large to compute twice has its
-figures drawn after it).
+figures drawn after it).  A failure, Ctrl-C or SIGTERM kills that process and
+its own figure process before the folder is cleaned, so nothing is written
+into the folder afterwards.  Killed by SIGKILL, this process cleans nothing
+up: the folder keeps what was written, and figures the copy was drawing then
+are still written into it.
 """
 
 from __future__ import annotations
