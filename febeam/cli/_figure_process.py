@@ -32,8 +32,9 @@ TWICE_BYTES = 256 * 2**20
 #: its modes and the simulations all grow with them).  Between 1000 and 2000 the two runs are not the same
 #: bits by construction: a dense block of :data:`febeam.threads.DENSE_PARALLEL` rows or more takes its BLAS
 #: threads from the load average at that moment (:func:`febeam.threads.thread_limit`), and a general dense
-#: eigensolve differs in its last bits with 1 or 2 threads.  A run reaches one only for a chain keeping
-#: every mode (``modes`` method "dense"), whose tridiagonal K gives the same bits either way (checked at 1200 DOFs).
+#: eigensolve differs in its last bits with 1 or 2 threads.  A run reaches one only in the dense modal solve:
+#: a chain keeping every mode, whose tridiagonal K gives the same bits either way (checked at 1200 DOFs), or
+#: a beam asked for ``--modes`` within 2 of its DOFs, whose figures may then differ in round-off.
 TWICE_DOFS = 2000
 
 
