@@ -191,3 +191,18 @@ def test_a_failure_in_the_copy_says_where_it_was_raised():
     notes = "\n".join(getattr(info.value, "__notes__", []))
     assert "raised in the process drawing the figures" in notes and "in broken_in_the_copy" in notes
     assert str(info.value) == "in the copy"
+
+
+def test_a_fork_that_fails_leaves_the_figures_to_this_process(tmp_path, capsys, monkeypatch, serial_figures):
+    # out of processes (a container's pids limit) or of memory: the figures are drawn here, the same ones
+    import errno
+    import multiprocessing.context
+
+    def no_fork(self):
+        raise BlockingIOError(errno.EAGAIN, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(multiprocessing.context.ForkProcess, "start", no_fork)
+    out = tmp_path / "out"
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 0, capsys.readouterr().err
+    for name in FIGURES:
+        assert (out / name).read_bytes() == (serial_figures / name).read_bytes(), name

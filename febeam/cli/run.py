@@ -178,7 +178,7 @@ def _folder(args: argparse.Namespace, model) -> Path:
 
 def _figure_process(args: argparse.Namespace, kw: dict):
     """The process that draws the figures while this one computes (:mod:`._figure_process`), or None:
-    no figures asked for, or no fork possible."""
+    no figures asked for, or no fork possible (the platform, or the fork failed)."""
     from ..threads import can_fork
 
     if args.no_figures or not can_fork():
@@ -198,7 +198,10 @@ def _figure_process(args: argparse.Namespace, kw: dict):
         # the figures show no animation frames
         return run_experiment(model, progress=False, animate=False, **kw), _folder(args, model)
 
-    return FigureProcess(prepare)
+    try:
+        return FigureProcess(prepare)
+    except OSError:  # no fork now (out of memory, or of processes): the figures are drawn after the run
+        return None
 
 
 def _written(args: argparse.Namespace, model, folder: Path, result, early, out) -> int:

@@ -203,7 +203,8 @@ def _written_in_fork(writers: dict[str, Callable[[], Path]],
     """Call every writer once, in this process or in a forked child; {name: path} of all.
 
     The child starts drawing at once; this process calls ``meanwhile()`` first.  Each process then
-    takes the next writer nobody has taken (in the order of ``writers``) until none is left.
+    takes the next writer nobody has taken (in the order of ``writers``) until none is left.  When the
+    fork fails, this process calls ``meanwhile()`` and then every writer itself.
     """
     import multiprocessing
 
@@ -231,7 +232,14 @@ def _written_in_fork(writers: dict[str, Callable[[], Path]],
         send_outcome(send, result, "process drawing figures")
 
     proc = ctx.Process(target=child, name="febeam-figures", daemon=True)
-    proc.start()
+    try:
+        proc.start()
+    except OSError:  # no fork now (out of memory, or of processes): every writer here, after meanwhile
+        receive.close()
+        send.close()
+        if meanwhile is not None:
+            meanwhile()
+        return {name: write() for name, write in writers.items()}
     send.close()  # the child holds the only writing end: its death ends receive.recv() with EOFError
     status = None
     try:
