@@ -206,3 +206,35 @@ def test_a_fork_that_fails_leaves_the_figures_to_this_process(tmp_path, capsys, 
     assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 0, capsys.readouterr().err
     for name in FIGURES:
         assert (out / name).read_bytes() == (serial_figures / name).read_bytes(), name
+
+
+def _killed_in_the_copy(original):
+    """``original``, except in a process other than this one: there it kills that process (SIGKILL), as the
+    out-of-memory killer would."""
+    import os
+    import signal
+
+    here = os.getpid()
+
+    def call(*args, **kwargs):
+        if os.getpid() != here:
+            os.kill(os.getpid(), signal.SIGKILL)
+        return original(*args, **kwargs)
+    return call
+
+
+@pytest.mark.parametrize("where", ["computing the run", "drawing the figures"])
+def test_a_copy_that_dies_leaves_the_figures_to_this_process(where, tmp_path, capsys, monkeypatch, serial_figures):
+    # the copy computes what this process has computed already: its death is not the run's failure
+    import febeam.experiment.run as experiment_run
+
+    calls = _spy(monkeypatch)
+    if where == "computing the run":
+        monkeypatch.setattr(experiment_run, "run_size", _killed_in_the_copy(experiment_run.run_size))
+    else:
+        monkeypatch.setattr(run_report, "run_figures", _killed_in_the_copy(run_report.run_figures))
+    out = tmp_path / "out"
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 0, capsys.readouterr().err
+    assert ("accepted", True) in calls if where == "drawing the figures" else ("accepted", True) not in calls
+    for name in FIGURES:
+        assert (out / name).read_bytes() == (serial_figures / name).read_bytes(), name

@@ -158,8 +158,8 @@ def run(args: argparse.Namespace) -> int:
                 for line in model.report():
                     print(line, file=out)
                 result = run_experiment(model, **kw)
-                if early is not None and not early.accepted():
-                    early = None  # a run too large to compute twice: its figures are drawn here, after it
+                if early is not None and not _copy_did(early, early.accepted):
+                    early = None  # a run too large to compute twice, or a failed copy: its figures are drawn here
                 return _written(args, model, folder, result, early, out)
             except BaseException:
                 if early is not None:
@@ -204,6 +204,21 @@ def _figure_process(args: argparse.Namespace, kw: dict):
         return None
 
 
+def _copy_did(early, step):
+    """``step()`` of the figure process (its :meth:`~._figure_process.FigureProcess.accepted` or
+    :meth:`~._figure_process.FigureProcess.paths`), or None when the copy failed, and has ended.
+
+    The copy computes what this process has computed already: its failure is its own (out of memory,
+    killed), not the run's, and this process draws the figures instead.  A failure of the figures
+    themselves then comes again, from here.
+    """
+    try:
+        return step()
+    except Exception:  # noqa: BLE001 -- whatever ended the copy, this process can do its work
+        early.stop()
+        return None
+
+
 def _written(args: argparse.Namespace, model, folder: Path, result, early, out) -> int:
     """Print the run's tables, write its files (the figures in ``early``, when it draws them) and summary."""
     pol = result.poles
@@ -232,7 +247,12 @@ def _written(args: argparse.Namespace, model, folder: Path, result, early, out) 
     if early is not None:  # the figures are being drawn elsewhere: the other files here, meanwhile
         write_recording()
         done = {name: write() for name, write in writers.items()}
-        done = {**early.paths(), **done}
+        figures = _copy_did(early, early.paths)
+        if figures is None:  # the copy failed (out of memory, killed) drawing them: they are drawn here
+            from ..viz.run_report import run_figures
+
+            figures = run_figures(result, folder)
+        done = {**figures, **done}
     elif not args.no_figures:
         from ..viz.run_report import run_figures
 
