@@ -105,7 +105,7 @@ def test_the_figure_process_declines_or_reports_its_failure():
 
 
 def test_only_small_runs_are_computed_twice():
-    # the acrylic model's run: 81 DOFs, 100,001 samples, 3 decay exponents: 120 MB of records
+    # the acrylic model's run with a ten times longer record: 80 DOFs, 1,000,001 samples, 3 decay exponents: 120 MB
     assert _figure_process.worth_computing_twice(81, 1_000_001, 3)
     assert not _figure_process.worth_computing_twice(81, 1_000_001, 7)  # 280 MB
     assert not _figure_process.worth_computing_twice(20_002, 1001, 3)
@@ -122,3 +122,119 @@ def test_run_size_counts_the_record_and_the_runs_without_running():
     assert len(run.simulations) == 4 and all(len(s.t) == 5001 for s in run.simulations)
     with pytest.raises(Exception, match="dt must be smaller than duration"):
         run_size(model, duration=1.0, dt=2.0)
+
+
+def test_the_figure_process_is_ended_before_the_folder_is_cleaned(tmp_path, capsys, monkeypatch):
+    # the copy writes a new file into the folder every millisecond from the moment it may; this process fails
+    # once the copy has started writing: its clean-up must come after the copy has ended, or it races the copy
+    out = tmp_path / "out"
+
+    def scribbling(run, folder):
+        for k in range(100_000):
+            (Path(folder) / f"late_{k}.png").write_bytes(b"late")
+            time.sleep(0.001)
+        return {}
+
+    def broken(*args, **kwargs):
+        deadline = time.monotonic() + 30.0
+        while not any(out.glob("late_*.png")) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(run_report, "run_figures", scribbling)
+    monkeypatch.setattr(run_report, "record_run", broken)
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 2
+    assert "No space left on device" in capsys.readouterr().err
+    time.sleep(0.2)
+    assert not out.exists(), sorted(p.name for p in out.iterdir())[:5]
+
+
+def test_stop_signals_no_process_once_the_copy_has_ended(monkeypatch):
+    # once the copy has been waited for, its pid (the number of its process group) is free for another
+    killed = []
+    monkeypatch.setattr(_figure_process.os, "killpg", lambda pgid, sig: killed.append(pgid))
+    declined = _figure_process.FigureProcess(lambda: None)
+    assert declined.accepted() is False
+    declined.stop()
+
+    def broken():
+        raise ZeroDivisionError("in the copy")
+
+    failed = _figure_process.FigureProcess(broken)
+    with pytest.raises(ZeroDivisionError):
+        failed.accepted()
+    failed.stop()
+    assert killed == []
+
+
+def test_the_copy_ends_when_this_process_ends_before_the_folder_is_its(tmp_path):
+    # this process killed (SIGKILL) before go(): the kernel closes its end of the go pipe, and the copy, which
+    # must not hold that end itself, reads EOF and ends without writing (closed here by hand)
+    early = _figure_process.FigureProcess(lambda: (None, tmp_path))
+    assert early.accepted() is True
+    early._go.close()
+    early._proc.join(timeout=10)
+    try:
+        assert early._proc.exitcode == 0
+        assert list(tmp_path.iterdir()) == []
+    finally:
+        early.stop()
+
+
+def test_a_failure_in_the_copy_says_where_it_was_raised():
+    def broken_in_the_copy():
+        raise ZeroDivisionError("in the copy")
+
+    failed = _figure_process.FigureProcess(broken_in_the_copy)
+    with pytest.raises(ZeroDivisionError) as info:
+        failed.accepted()
+    notes = "\n".join(getattr(info.value, "__notes__", []))
+    assert "raised in the process drawing the figures" in notes and "in broken_in_the_copy" in notes
+    assert str(info.value) == "in the copy"
+
+
+def test_a_fork_that_fails_leaves_the_figures_to_this_process(tmp_path, capsys, monkeypatch, serial_figures):
+    # out of processes (a container's pids limit) or of memory: the figures are drawn here, the same ones
+    import errno
+    import multiprocessing.context
+
+    def no_fork(self):
+        raise BlockingIOError(errno.EAGAIN, "Resource temporarily unavailable")
+
+    monkeypatch.setattr(multiprocessing.context.ForkProcess, "start", no_fork)
+    out = tmp_path / "out"
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 0, capsys.readouterr().err
+    for name in FIGURES:
+        assert (out / name).read_bytes() == (serial_figures / name).read_bytes(), name
+
+
+def _killed_in_the_copy(original):
+    """``original``, except in a process other than this one: there it kills that process (SIGKILL), as the
+    out-of-memory killer would."""
+    import os
+    import signal
+
+    here = os.getpid()
+
+    def call(*args, **kwargs):
+        if os.getpid() != here:
+            os.kill(os.getpid(), signal.SIGKILL)
+        return original(*args, **kwargs)
+    return call
+
+
+@pytest.mark.parametrize("where", ["computing the run", "drawing the figures"])
+def test_a_copy_that_dies_leaves_the_figures_to_this_process(where, tmp_path, capsys, monkeypatch, serial_figures):
+    # the copy computes what this process has computed already: its death is not the run's failure
+    import febeam.experiment.run as experiment_run
+
+    calls = _spy(monkeypatch)
+    if where == "computing the run":
+        monkeypatch.setattr(experiment_run, "run_size", _killed_in_the_copy(experiment_run.run_size))
+    else:
+        monkeypatch.setattr(run_report, "run_figures", _killed_in_the_copy(run_report.run_figures))
+    out = tmp_path / "out"
+    assert main(["run", str(MODELS / "acrylic.toml"), "--out", str(out), *ARGS]) == 0, capsys.readouterr().err
+    assert ("accepted", True) in calls if where == "drawing the figures" else ("accepted", True) not in calls
+    for name in FIGURES:
+        assert (out / name).read_bytes() == (serial_figures / name).read_bytes(), name

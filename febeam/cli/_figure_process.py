@@ -6,7 +6,7 @@ matplotlib's import (~0.4 s).  :class:`FigureProcess` forks as the command
 starts instead.  The copy loads the model and computes the run itself,
 with the same code on the same input (the same numbers, bit for bit: its
 PNGs equal those drawn from this process's result, as
-``tests/test_cli_run.py`` checks), imports matplotlib, and, once this
+``tests/test_figure_process.py`` checks), imports matplotlib, and, once this
 process has taken the output folder (:meth:`FigureProcess.go`), draws the
 figures in two processes (:func:`febeam.viz.run_report.run_figures`).
 Meanwhile this process loads the model, computes the run, writes the
@@ -26,10 +26,15 @@ from pathlib import Path
 from ..errors import AnalysisError
 
 #: Most bytes of recorded arrays (5 float64 arrays of the record per simulation) a run may hold to be
-#: computed twice: the copy holds its own (the acrylic model's run: 120 MB).
+#: computed twice: the copy holds its own (the acrylic model's run: 3 x 100,001 samples, 12 MB).
 TWICE_BYTES = 256 * 2**20
 #: Most degrees of freedom of a model whose run is computed twice (loading and calibrating the model,
-#: its modes and the simulations all grow with them).
+#: its modes and the simulations all grow with them).  Between 1000 and 2000 the two runs are not the same
+#: bits by construction: a dense block of :data:`febeam.threads.DENSE_PARALLEL` rows or more takes its BLAS
+#: threads from the load average at that moment (:func:`febeam.threads.thread_limit`), and a general dense
+#: eigensolve differs in its last bits with 1 or 2 threads.  A run reaches one only in the dense modal solve:
+#: a chain keeping every mode, whose tridiagonal K gives the same bits either way (checked at 1200 DOFs), or
+#: a beam asked for ``--modes`` within 2 of its DOFs, whose figures may then differ in round-off.
 TWICE_DOFS = 2000
 
 
@@ -72,10 +77,14 @@ class FigureProcess:
         self._receive, send = ctx.Pipe(duplex=False)  # copy -> here: "accepted"/"declined", then the result
         wait, self._go = ctx.Pipe(duplex=False)  # here -> copy: the folder is ours
         self._accepted: bool | None = None
+        self._ended = False  # the copy has ended and been waited for, and the pipes are closed
 
         def child() -> None:
             # a process group of its own, with the figure process it forks: stop() ends both at once
             os.setpgid(0, 0)
+            # this process's ends: held here too, the go pipe would never read EOF when this process dies
+            self._go.close()
+            self._receive.close()
             devnull = os.open(os.devnull, os.O_WRONLY)
             os.dup2(devnull, 1)  # what the model and the run print is this process's to print
             os.dup2(devnull, 2)
@@ -100,10 +109,9 @@ class FigureProcess:
                     result = ("ok", run_figures(run, folder))
             except BaseException as exc:  # noqa: BLE001 -- every failure goes back to the parent
                 result = ("error", exc)
-            try:
-                send.send(result)
-            except Exception:  # an exception that does not pickle: send its text
-                send.send(("error", AnalysisError(f"drawing the figures failed: {result[1]!r}")))
+            from ..viz.run_report import send_outcome
+
+            send_outcome(send, result, "process drawing the figures")
 
         # not a daemon: it forks a figure process of its own
         self._proc = ctx.Process(target=child, name="febeam-figures", daemon=False)
@@ -130,6 +138,7 @@ class FigureProcess:
 
     def _failed(self, value) -> AnalysisError:
         self._proc.join()
+        self._close()
         return value or AnalysisError(f"the process drawing the figures ended without a result "
                                       f"(exit code {self._proc.exitcode})")
 
@@ -158,7 +167,10 @@ class FigureProcess:
 
     def stop(self) -> None:
         """End the figure processes (this one failed: their figures are not wanted) and wait until
-        they have: nothing writes into the folder after this returns."""
+        they have: nothing writes into the folder after this returns.  Nothing to do once the copy has
+        ended and been waited for (its process group's number may have been given to another)."""
+        if self._ended:
+            return
         try:
             os.killpg(self._proc.pid, signal.SIGKILL)
         except OSError:  # the group has ended already
@@ -172,5 +184,6 @@ class FigureProcess:
         self._close()
 
     def _close(self) -> None:
+        self._ended = True
         self._receive.close()
         self._go.close()

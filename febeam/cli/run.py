@@ -14,7 +14,11 @@ On Linux with two cores or more, the figures are drawn by a process forked as
 the command starts, which loads the model and computes the run itself while
 this one does and writes the recording and the other files
 (:mod:`febeam.cli._figure_process`; a run too large to compute twice has its
-figures drawn after it).
+figures drawn after it).  A failure, Ctrl-C or SIGTERM kills that process and
+its own figure process before the folder is cleaned, so nothing is written
+into the folder afterwards.  Killed by SIGKILL, this process cleans nothing
+up: the folder keeps what was written, and figures the copy was drawing then
+are still written into it.
 """
 
 from __future__ import annotations
@@ -147,18 +151,24 @@ def run(args: argparse.Namespace) -> int:
         folder = _folder(args, model)
         # created and locked now: a second run into it is refused; a failure removes what this run published
         with output_folder(folder, force=args.force), published_or_none([args.rerun]):
-            if early is not None:
-                early.go()
-            out = sys.stderr if args.json else sys.stdout
-            for line in model.report():
-                print(line, file=out)
-            result = run_experiment(model, **kw)
-            if early is not None and not early.accepted():
-                early = None  # a run too large to compute twice: its figures are drawn here, after it
-            return _written(args, model, folder, result, early, out)
+            try:
+                if early is not None:
+                    early.go()
+                out = sys.stderr if args.json else sys.stdout
+                for line in model.report():
+                    print(line, file=out)
+                result = run_experiment(model, **kw)
+                if early is not None and not _copy_did(early, early.accepted):
+                    early = None  # a run too large to compute twice, or a failed copy: its figures are drawn here
+                return _written(args, model, folder, result, early, out)
+            except BaseException:
+                if early is not None:
+                    early.stop()  # here, before the folder's clean-up: nothing writes into it afterwards
+                    early = None
+                raise
     except BaseException:
         if early is not None:
-            early.stop()  # before the folder's clean-up: nothing writes into it afterwards
+            early.stop()  # a failure before the folder was taken: the copy has written nothing
         raise
 
 
@@ -168,7 +178,7 @@ def _folder(args: argparse.Namespace, model) -> Path:
 
 def _figure_process(args: argparse.Namespace, kw: dict):
     """The process that draws the figures while this one computes (:mod:`._figure_process`), or None:
-    no figures asked for, or no fork possible."""
+    no figures asked for, or no fork possible (the platform, or the fork failed)."""
     from ..threads import can_fork
 
     if args.no_figures or not can_fork():
@@ -188,7 +198,25 @@ def _figure_process(args: argparse.Namespace, kw: dict):
         # the figures show no animation frames
         return run_experiment(model, progress=False, animate=False, **kw), _folder(args, model)
 
-    return FigureProcess(prepare)
+    try:
+        return FigureProcess(prepare)
+    except OSError:  # no fork now (out of memory, or of processes): the figures are drawn after the run
+        return None
+
+
+def _copy_did(early, step):
+    """``step()`` of the figure process (its :meth:`~._figure_process.FigureProcess.accepted` or
+    :meth:`~._figure_process.FigureProcess.paths`), or None when the copy failed, and has ended.
+
+    The copy computes what this process has computed already: its failure is its own (out of memory,
+    killed), not the run's, and this process draws the figures instead.  A failure of the figures
+    themselves then comes again, from here.
+    """
+    try:
+        return step()
+    except Exception:  # noqa: BLE001 -- whatever ended the copy, this process can do its work
+        early.stop()
+        return None
 
 
 def _written(args: argparse.Namespace, model, folder: Path, result, early, out) -> int:
@@ -219,7 +247,12 @@ def _written(args: argparse.Namespace, model, folder: Path, result, early, out) 
     if early is not None:  # the figures are being drawn elsewhere: the other files here, meanwhile
         write_recording()
         done = {name: write() for name, write in writers.items()}
-        done = {**early.paths(), **done}
+        figures = _copy_did(early, early.paths)
+        if figures is None:  # the copy failed (out of memory, killed) drawing them: they are drawn here
+            from ..viz.run_report import run_figures
+
+            figures = run_figures(result, folder)
+        done = {**figures, **done}
     elif not args.no_figures:
         from ..viz.run_report import run_figures
 
