@@ -216,3 +216,14 @@ def test_response_plot_in_a_figure_that_lays_itself_out():
     fig.savefig(io.BytesIO(), format="png")
     tops = [ax.get_position().y1 for ax in fig.axes]
     assert tops == sorted(tops, reverse=True)  # stacked, top to bottom
+
+
+def test_a_q_eff_curve_with_nothing_measured_says_so():
+    # a record too short for any peak (febeam run --duration 0.001): every Q_eff is nan; the figure is drawn,
+    # with the reason in it, where it used to fail on an empty array
+    import math
+
+    fig = figures.qeff_omega_i_plot([0.0, 5.0, 10.0], [math.nan] * 3, omega_i_star=5.0)
+    texts = [t.get_text() for t in fig.axes[0].texts]
+    assert texts == ["no Q_eff could be read at any ωi of this curve"]
+    assert fig.axes[0].get_xlim() == (0.0, 6.25)  # 0 to 1.25 omega_i*: no measured point widens it

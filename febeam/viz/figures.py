@@ -487,6 +487,9 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
     ax = _axes(ax)
     dense = len(w) > 5
     ax.plot(w, q, "-" if dense else "o-", ms=3.5, lw=1.4, label=label)
+    if not len(w):  # a record too short for any peak: say so rather than draw an empty frame
+        ax.text(0.5, 0.5, "no Q_eff could be read at any ωi of this curve", transform=ax.transAxes,
+                ha="center", va="center", color="0.35")
     if dense:
         k = int(np.argmax(q))
         ax.plot(w[k], q[k], "^", ms=8, color="C2",
@@ -500,11 +503,11 @@ def qeff_omega_i_plot(omega_i, q_eff, ax=None, *, omega_i_star: float | None = N
     if omega_i_star is not None:
         ax.axvline(omega_i_star, color="C3", ls="--", lw=1, label=f"ωi* = ζωn = {omega_i_star:.4g} rad/s")
         if not dense:
-            ax.set_xlim(min(0.0, w.min()), max(w.max(), 1.25 * omega_i_star))
+            ax.set_xlim(min([0.0, *w]), max([*w, 1.25 * omega_i_star]))
     ax.set_xlabel("decay exponent ωi  [rad/s]")
     ax.set_ylabel("effective quality factor Q_eff  [–]")
     _title(ax, "Q_eff against decay exponent")
-    if np.all(qs > 0) and qs.max() / qs.min() > 30:
+    if qs.size and np.all(qs > 0) and qs.max() / qs.min() > 30:
         ax.set_yscale("log")
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(alpha=0.3, which="both")
