@@ -102,8 +102,7 @@ class FigureProcess:
                     import matplotlib.figure  # noqa: F401
 
                     try:
-                        if not wait.recv():
-                            return
+                        wait.recv()  # go(): the folder is the command's now
                     except EOFError:  # the command ended before the folder was its
                         return
                     result = ("ok", run_figures(run, folder))

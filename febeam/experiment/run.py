@@ -374,6 +374,14 @@ def _isolation(basis: ModalResult, j: int, proportional: bool) -> tuple[ExactMod
     return None, (float(lo), float(hi))
 
 
+def _experiment(model):
+    """The model file's [experiment] table; refused when it has none."""
+    exp = getattr(model, "experiment", None)
+    if exp is None:
+        raise AnalysisError(f"model {model.name!r} has no [experiment] table: nothing to run")
+    return exp
+
+
 def _record(exp, duration: float | None, dt: float | None) -> tuple[float, float]:
     duration = exp.duration if duration is None else _checks.positive("duration", duration, AnalysisError)
     dt = exp.dt if dt is None else _checks.positive("dt", dt, AnalysisError)
@@ -403,9 +411,7 @@ def _modes_and_poles(model, signal: Signal, n_modes: int | None) -> tuple[ModalR
 
 def _plan(model, omega_i: Sequence, duration: float | None, dt: float | None, n_modes: int | None,
           animate: bool, max_frames: int, frames_per_cycle: int) -> _Plan:
-    exp = getattr(model, "experiment", None)
-    if exp is None:
-        raise AnalysisError(f"model {model.name!r} has no [experiment] table: nothing to run")
+    exp = _experiment(model)
     system = model.system
     duration, dt = _record(exp, duration, dt)
     f = drive_signal(exp.signal, exp.amplitude, exp.omega0, exp.cycles)
@@ -616,9 +622,7 @@ def run_size(model, *, omega_i: Sequence[float] = (), duration: float | None = N
     AnalysisError
         As :func:`run_experiment` for a model without an ``[experiment]`` table or a record it refuses.
     """
-    exp = getattr(model, "experiment", None)
-    if exp is None:
-        raise AnalysisError(f"model {model.name!r} has no [experiment] table: nothing to run")
+    exp = _experiment(model)
     duration, dt = _record(exp, duration, dt)
     given = [0.0, *exp.omega_i, *omega_i]  # as _omega_i_list takes them, omega_i* ("optimal") added once
     numbers = {float(v) for v in given if isinstance(v, (int, float))}
