@@ -122,6 +122,15 @@ class FigureProcess:
         except OSError:  # it has set it itself, or has ended already
             pass
 
+    def __enter__(self) -> "FigureProcess":
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> None:
+        """A failure in the ``with`` block ends the figure processes (:meth:`stop`), unless they have ended,
+        before it propagates."""
+        if exc_type is not None and not self._ended:
+            self.stop()
+
     def go(self) -> None:
         """Let the copy write into the output folder (this process holds it now)."""
         try:

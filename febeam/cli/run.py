@@ -24,6 +24,7 @@ are still written into it.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 
@@ -144,32 +145,25 @@ def run(args: argparse.Namespace) -> int:
         raise FebeamError(f"--rerun must end in .rrd, got {args.rerun!r}")
     kw = dict(omega_i=args.omega_i, duration=args.duration, dt=args.dt, n_modes=args.modes)
     early = _figure_process(args, kw)  # forked before the model is loaded: it loads and computes it too
-    try:
+    # a failure ends the figure process before it propagates: before the folder is taken (the copy has
+    # written nothing), and inside the folder's block, before its clean-up (nothing writes into it afterwards)
+    with early or contextlib.nullcontext():
         from ..experiment.run import run_experiment
 
         model = load(args)
         folder = _folder(args, model)
         # created and locked now: a second run into it is refused; a failure removes what this run published
-        with output_folder(folder, force=args.force), published_or_none([args.rerun]):
-            try:
-                if early is not None:
-                    early.go()
-                out = sys.stderr if args.json else sys.stdout
-                for line in model.report():
-                    print(line, file=out)
-                result = run_experiment(model, **kw)
-                if early is not None and not _copy_did(early, early.accepted):
-                    early = None  # a run too large to compute twice, or a failed copy: its figures are drawn here
-                return _written(args, model, folder, result, early, out)
-            except BaseException:
-                if early is not None:
-                    early.stop()  # here, before the folder's clean-up: nothing writes into it afterwards
-                    early = None
-                raise
-    except BaseException:
-        if early is not None:
-            early.stop()  # a failure before the folder was taken: the copy has written nothing
-        raise
+        with output_folder(folder, force=args.force), published_or_none([args.rerun]), \
+                early or contextlib.nullcontext():
+            if early is not None:
+                early.go()
+            out = sys.stderr if args.json else sys.stdout
+            for line in model.report():
+                print(line, file=out)
+            result = run_experiment(model, **kw)
+            if early is not None and not _copy_did(early, early.accepted):
+                early = None  # a run too large to compute twice, or a failed copy: its figures are drawn here
+            return _written(args, model, folder, result, early, out)
 
 
 def _folder(args: argparse.Namespace, model) -> Path:
