@@ -125,10 +125,10 @@ class FigureProcess:
     def __enter__(self) -> "FigureProcess":
         return self
 
-    def __exit__(self, exc_type, exc, tb) -> None:
+    def __exit__(self, *exc_info) -> None:
         """A failure in the ``with`` block ends the figure processes (:meth:`stop`), unless they have ended,
         before it propagates."""
-        if exc_type is not None and not self._ended:
+        if exc_info[0] is not None and not self._ended:
             self.stop()
 
     def go(self) -> None:
